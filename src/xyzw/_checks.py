@@ -101,13 +101,12 @@ def check_finite(a: Any, name: str, n_trailing: int = 0) -> None:
                 bad = bad.reshape(*a.shape[: a.ndim - n_trailing], -1).any(axis=-1)
             raise NonFiniteError(f"`{name}` contains non-finite values (NaN or inf) at batch index {format_indices(bad)}")
         return
+    if is_lazy(a):  # a lazy or traced array cannot be inspected: NaN propagates instead
+        return
     import array_api_compat
 
     xp = array_api_compat.array_namespace(a)
-    try:
-        ok = bool(xp.all(xp.isfinite(a)))
-    except Exception:  # a lazy or traced array cannot be inspected: NaN propagates instead
-        return
+    ok = bool(xp.all(xp.isfinite(a)))
     if not ok:
         bad = to_numpy(~xp.isfinite(a))
         if n_trailing:
@@ -115,14 +114,88 @@ def check_finite(a: Any, name: str, n_trailing: int = 0) -> None:
         raise NonFiniteError(f"`{name}` contains non-finite values (NaN or inf) at batch index {format_indices(bad)}")
 
 
-def to_numpy(a: Any) -> Any:
-    """A NumPy copy of any array (for error messages and host-side checks)."""
+def is_lazy(a: Any) -> bool:
+    """True for arrays whose values cannot be read while the code runs: JAX tracers
+    (under ``jit``, ``vmap``, ``grad``) and Dask arrays.
+
+    Checks on such arrays cannot raise; the documented rule (docs/backends.md)
+    is that invalid elements come out as NaN instead.
+    """
+    if isinstance(a, (np.ndarray, np.generic, float, int)):
+        return False
+    mod = type(a).__module__
+    if mod.startswith("jax"):
+        import jax
+
+        return isinstance(a, jax.core.Tracer)
+    return mod.startswith("dask")
+
+
+def host(a: Any) -> Any:
+    """The values of ``a`` as a NumPy array, or ``None`` when ``a`` is lazy (see :func:`is_lazy`).
+
+    Arrays on an accelerator are copied to the host; autodiff tensors are read
+    without their graph (checks never take part in a gradient).
+    """
     if isinstance(a, np.ndarray):
         return a
+    if is_lazy(a):
+        return None
+    return to_numpy(a)
+
+
+def to_numpy(a: Any) -> Any:
+    """A NumPy copy of any eager array (for error messages and host-side checks)."""
+    if isinstance(a, np.ndarray):
+        return a
+    if isinstance(a, (float, int, bool, np.generic)):
+        return np.asarray(a)
+    detach = getattr(a, "detach", None)
+    if detach is not None:  # torch: no graph, host memory
+        return detach().cpu().numpy()
+    if type(a).__module__.startswith("cupy"):
+        return a.get()
     try:
         return np.from_dlpack(a)
     except Exception:
         return np.asarray(a)
+
+
+def poison(a: Any, bad: Any, n_trailing: int) -> Any:
+    """``a`` with NaN in the elements where the batch mask ``bad`` holds (lazy arrays' invalid input)."""
+    from ._kernels import num
+
+    xp = num.namespace(a)
+    if xp is np:
+        return np.where(np.reshape(bad, (*np.shape(bad), *(1,) * n_trailing)), np.nan, a)
+    mask = xp.reshape(bad, (*bad.shape, *(1,) * n_trailing))
+    return xp.where(mask, xp.asarray(float("nan"), dtype=a.dtype), a)
+
+
+def from_host(h: Any, like: Any, dtype: Any = None) -> Any:
+    """The NumPy array ``h`` in the namespace and on the device of ``like``."""
+    if isinstance(like, np.ndarray):
+        return np.asarray(h, dtype=like.dtype if dtype is None else dtype)
+    import array_api_compat
+
+    xp = array_api_compat.array_namespace(like)
+    want = like.dtype if dtype is None else dtype
+    return xp.asarray(np.ascontiguousarray(h), dtype=want, device=array_api_compat.device(like))
+
+
+def require_concrete(a: Any, what: str) -> None:
+    """Analysis that needs the values on the host cannot run on a lazy array: say so."""
+    if is_lazy(a):
+        raise TypeError(f"{what} needs concrete values (it decides on the host); call it outside jax.jit / jax.vmap, or .compute() a Dask array first")
+
+
+def namespace(a: Any) -> Any:
+    """The array namespace of ``a`` (NumPy itself for NumPy arrays)."""
+    if isinstance(a, np.ndarray):
+        return np
+    import array_api_compat
+
+    return array_api_compat.array_namespace(a)
 
 
 def _foreign(x: Any, name: str, trailing: tuple[int, ...], *, finite: bool) -> Any:
@@ -130,7 +203,7 @@ def _foreign(x: Any, name: str, trailing: tuple[int, ...], *, finite: bool) -> A
 
     xp = array_api_compat.array_namespace(x)
     if xp.isdtype(x.dtype, "real floating"):
-        a = x
+        a = x if x.dtype in (xp.float32, xp.float64) else xp.astype(x, xp.float32)  # float16 / bfloat16 compute in float32
     elif xp.isdtype(x.dtype, ("integral", "bool")):
         a = xp.astype(x, xp.float64)
     else:

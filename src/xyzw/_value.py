@@ -63,7 +63,7 @@ def call(kernel: Any, *arrays: Any, out: str = "vec", trailing: tuple[int, ...] 
     if out != "bool" and _fused_state["enabled"]:
         big = False
         for a in arrays:
-            if getattr(a, "size", 0) >= _fused_state["min"]:
+            if type(a) is np.ndarray and a.size >= _fused_state["min"]:
                 big = True
                 break
         if big:

@@ -96,18 +96,22 @@ def condition_number(m: Any) -> Any:
     """The 1-norm condition number ‖A‖₁‖A⁻¹‖₁ (inf for an exactly singular matrix)."""
     a = _square(m)
     _inv, _d, cond = _inverse_unchecked(a)
-    return readonly(np.asarray(cond))
+    return readonly(cond)
 
 
 def _inverse_unchecked(a: Any) -> tuple[Any, Any, Any]:
     n = a.shape[-1]
-    host = _checks.to_numpy(a)
+    xp = _checks.namespace(a)
     with np.errstate(all="ignore"):  # det may overflow to inf for a huge, well-conditioned matrix
-        flat = call(_mat.inverse_checked, host, matrix=(True,), traced=True, n=n)
-    inv = flat[..., : n * n].reshape(*flat.shape[:-1], n, n) + 0.0  # no -0.0 from the cofactor signs
-    d = np.asarray(flat[..., n * n])
-    cond = np.asarray(flat[..., n * n + 1])
-    cond = np.where(np.isfinite(cond), cond, np.inf)
+        flat = call(_mat.inverse_checked, a, matrix=(True,), traced=True, n=n)
+    inv = xp.reshape(flat[..., : n * n], (*flat.shape[:-1], n, n)) + 0.0  # no -0.0 from the cofactor signs
+    d = flat[..., n * n]
+    cond = flat[..., n * n + 1]
+    if xp is np:
+        d, cond = np.asarray(d), np.asarray(cond)
+        cond = np.where(np.isfinite(cond), cond, np.inf)
+    else:
+        cond = xp.where(xp.isfinite(cond), cond, xp.asarray(float("inf"), dtype=cond.dtype))
     return inv, d, cond
 
 
@@ -115,7 +119,8 @@ def inverse(m: Any, *, name: str = "m") -> Any:
     """The inverse of each matrix by cofactors; a singular element raises.
 
     Raises :class:`SingularMatrixError` naming the batch indices, determinant
-    and condition number when cond₁(A) > 1 / (n · eps(dtype)).
+    and condition number when cond₁(A) > 1 / (n · eps(dtype)). On lazy arrays
+    (under ``jax.jit``, Dask) the singular elements come out NaN instead.
     """
     a = _square(m, name)
     return readonly(checked_inverse(a, name))
@@ -126,19 +131,20 @@ def checked_inverse(a: Any, name: str) -> Any:
     inv, d, cond = _inverse_unchecked(a)
     limit = 1.0 / (n * _checks.eps(a.dtype))
     bad = ~(cond <= limit)
-    if np.any(bad):
-        idx = tuple(np.argwhere(np.atleast_1d(bad))[0]) if np.ndim(bad) else ()
-        c = float(np.asarray(cond)[idx]) if np.ndim(cond) else float(cond)
-        dv = float(np.asarray(d)[idx]) if np.ndim(d) else float(d)
+    host_bad = _checks.host(bad)
+    if host_bad is None:
+        return _checks.poison(inv, bad, 2)
+    if np.any(host_bad):
+        hc, hd = _checks.to_numpy(cond), _checks.to_numpy(d)
+        idx = tuple(np.argwhere(np.atleast_1d(host_bad))[0]) if np.ndim(host_bad) else ()
+        c = float(np.asarray(hc)[idx]) if np.ndim(hc) else float(hc)
+        dv = float(np.asarray(hd)[idx]) if np.ndim(hd) else float(hd)
         raise SingularMatrixError(
-            f"`{name}` is singular to working precision at batch index {format_indices(bad)}: cond ≈ {c:.3g} > {limit:.3g}, det = {dv:.6g}"
+            f"`{name}` is singular to working precision at batch index {format_indices(host_bad)}: cond ≈ {c:.3g} > {limit:.3g}, det = {dv:.6g}"
         )
-    if not isinstance(a, np.ndarray):
-        import array_api_compat
-
-        xp = array_api_compat.array_namespace(a)
-        return xp.asarray(inv, dtype=a.dtype)
-    return inv.astype(a.dtype, copy=False)
+    if isinstance(inv, np.ndarray):
+        return inv.astype(a.dtype, copy=False)
+    return inv
 
 
 def _default_atol(a: Any) -> float:
@@ -155,38 +161,51 @@ def orthonormalize(m: Any, method: str = "svd") -> Any:
     """The nearest orthogonal matrix (``"svd"``: the polar factor U Vᵀ) or the
     Gram–Schmidt orthonormalisation of the columns in order (``"gram-schmidt"``, 3x3).
 
-    Repairs matrix creep; a rank-deficient matrix raises :class:`SingularMatrixError`.
-    A matrix with negative determinant gives an orthogonal matrix that reflects.
+    Repairs matrix creep; a rank-deficient matrix raises :class:`SingularMatrixError`
+    (on lazy arrays it comes out NaN). A matrix with negative determinant gives
+    an orthogonal matrix that reflects.
     """
     a = _square(m, "m", (2, 3))
-    host = _checks.to_numpy(a)
     n = a.shape[-1]
+    if method not in ("svd", "gram-schmidt"):
+        raise ValueError(f"`method` must be 'svd' or 'gram-schmidt', got {method!r}")
+    if method == "gram-schmidt" and n != 3:
+        raise ShapeError(f"method='gram-schmidt' takes (..., 3, 3) matrices, got {tuple(a.shape)}")
+    xp = _checks.namespace(a)
+    if xp is np:
+        u, sv, vt = np.linalg.svd(a)
+    else:
+        u, sv, vt = xp.linalg.svd(a, full_matrices=False)
+    bad = sv[..., -1] <= n * _checks.eps(a.dtype) * sv[..., 0]
+    host_bad = _checks.host(bad)
+    if host_bad is not None and np.any(host_bad):
+        why = "no unique nearest orthogonal matrix" if method == "svd" else "its columns are not independent"
+        raise SingularMatrixError(f"`m` is rank-deficient at batch index {format_indices(host_bad)}: {why}")
     if method == "svd":
-        u, sv, vt = np.linalg.svd(host)
-        bad = sv[..., -1] <= n * _checks.eps(a.dtype) * sv[..., 0]
-        if np.any(bad):
-            raise SingularMatrixError(f"`m` is rank-deficient at batch index {format_indices(bad)}: no unique nearest orthogonal matrix")
-        return readonly((u @ vt).astype(a.dtype, copy=False))
-    if method == "gram-schmidt":
-        if n != 3:
-            raise ShapeError(f"method='gram-schmidt' takes (..., 3, 3) matrices, got {tuple(a.shape)}")
-        sv = np.linalg.svd(host, compute_uv=False)
-        bad = sv[..., -1] <= n * _checks.eps(a.dtype) * sv[..., 0]
-        if np.any(bad):
-            raise SingularMatrixError(f"`m` is rank-deficient at batch index {format_indices(bad)}: its columns are not independent")
+        out = u @ vt
+        out = out.astype(a.dtype, copy=False) if xp is np else out
+    else:
         q, _ = _mat.gram_schmidt3(_lift.split_matrix(a))
-        return readonly(_lift.join(q, a, (3, 3)))
-    raise ValueError(f"`method` must be 'svd' or 'gram-schmidt', got {method!r}")
+        out = _lift.join(q, a, (3, 3))
+    return readonly(out if host_bad is not None else _checks.poison(out, bad, 2))
 
 
 def rotation_measures(a: Any) -> tuple[Any, Any]:
-    """(det A, max |AᵀA − I|) per matrix: how far each is from a proper rotation (host NumPy arrays).
+    """(det A, max |AᵀA − I|) per matrix: how far each is from a proper rotation.
 
-    3x3 matrices go through the ``rotation_check`` kernel (fused for large
-    batches); huge entries measure as an infinite error, never NaN.
+    NumPy input gives host NumPy arrays (float64); other arrays stay in their
+    namespace. 3x3 matrices go through the ``rotation_check`` kernel (fused for
+    large batches); huge entries measure as an infinite error, never NaN.
     """
-    host = _checks.to_numpy(a).astype(np.float64, copy=False)
-    n = host.shape[-1]
+    n = a.shape[-1]
+    if not isinstance(a, np.ndarray):
+        if n == 3:
+            checks = call(_mat.rotation_check, a, matrix=(True,))
+            xp = _checks.namespace(a)
+            err = checks[..., 1]
+            return checks[..., 0], xp.where(xp.isnan(err), xp.asarray(float("inf"), dtype=err.dtype), err)
+        a = _checks.to_numpy(a)
+    host = a.astype(np.float64, copy=False)
     with np.errstate(all="ignore"):
         if n == 3:
             checks = call(_mat.rotation_check, host, matrix=(True,))
@@ -212,7 +231,8 @@ def is_rotation(m: Any, atol: float | None = None) -> Any:
     a = _square(m, "m", (2, 3))
     tol = _default_atol(a) if atol is None else float(atol)
     d, err = rotation_measures(a)
-    return readonly(np.asarray((err <= tol) & (d > 0)))
+    ok = (err <= tol) & (d > 0)
+    return readonly(np.asarray(ok) if isinstance(ok, np.ndarray | np.bool_) else ok)
 
 
 @dataclass(frozen=True)
@@ -247,6 +267,7 @@ def classify(m: Any, atol: float | None = None) -> Classification:
     the flags hold to working precision.
     """
     a = _square(m, "m", (3, 4))
+    _checks.require_concrete(a, "classify")
     return classify_array(_checks.to_numpy(a), atol)
 
 

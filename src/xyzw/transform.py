@@ -24,7 +24,8 @@ import numpy as np
 from . import _checks, _lift, linalg
 from ._kernels import affine as _aff
 from ._kernels import mat as _mat
-from ._value import Frozen, array_repr, call, readonly
+from ._kernels import num
+from ._value import Frozen, array_repr, call, readonly, wider
 from .errors import FrameMismatchError, NotARotationError, ShapeError, SingularMatrixError, XyzwError, format_indices
 from .vector import Homogeneous, Normal, Point, Vector
 
@@ -93,7 +94,10 @@ def _join_linear(a: str, b: str) -> str:
 
 def _scale_class(m: Any) -> str:
     """A diagonal linear part seen as a class: identity, uniform, a reflection or general."""
-    d = _checks.to_numpy(m)[..., [0, 1, 2], [0, 1, 2]]
+    h = _checks.host(m)
+    if h is None:
+        return _DIAG
+    d = h[..., [0, 1, 2], [0, 1, 2]]
     if np.all(d == 1):
         return _I
     if np.all(d == d[..., :1]) and np.all(d > 0):
@@ -231,10 +235,13 @@ class Transform(Frozen):
             m = _checks.float_array(rotation, "rotation", (3, 3))
             d, err = linalg.rotation_measures(m)
             bad = ~((err <= linalg._default_atol(m)) & (d > 0))
-            if np.any(bad):
+            host_bad = _checks.host(bad)
+            if host_bad is None:
+                m = _checks.poison(m, bad, 2)
+            elif np.any(host_bad):
                 raise NotARotationError(
-                    f"`rotation` is not a rotation matrix at batch index {format_indices(bad)}: "
-                    f"max |RᵀR − I| = {float(np.max(err)):.2e}, det = {float(np.min(d)):.6g}"
+                    f"`rotation` is not a rotation matrix at batch index {format_indices(host_bad)}: "
+                    f"max |RᵀR − I| = {float(np.max(_checks.to_numpy(err))):.2e}, det = {float(np.min(_checks.to_numpy(d))):.6g}"
                 )
         return cls._from_kernel(_aff.build(_lift.split_matrix(m), (0.0, 0.0, 0.0)), m, K.ROTATION)
 
@@ -242,22 +249,23 @@ class Transform(Frozen):
     def from_shear(cls, *, xy: Any = 0.0, xz: Any = 0.0, yx: Any = 0.0, yz: Any = 0.0, zx: Any = 0.0, zy: Any = 0.0) -> Transform:
         """The shear x' = x + xy·y + xz·z, y' = y + yx·x + yz·z, z' = z + zx·x + zy·y."""
         parts = [_checks.float_array(v, n) for v, n in ((xy, "xy"), (xz, "xz"), (yx, "yx"), (yz, "yz"), (zx, "zx"), (zy, "zy"))]
-        b = np.broadcast_arrays(*parts)
-        dtype = np.result_type(*parts)
-        one = np.ones(b[0].shape, dtype)
-        lin = np.stack([one, b[0], b[1], b[2], one, b[3], b[4], b[5], one], axis=-1).reshape(*b[0].shape, 3, 3)
-        kind = K.IDENTITY if all(np.all(p == 0) for p in parts) else K.AFFINE
-        return cls._from_kernel(_aff.build(_lift.split_matrix(lin), (0.0, 0.0, 0.0)), lin, kind)
+        _checks.broadcast_batch(**{n: tuple(p.shape) for n, p in zip(("xy", "xz", "yx", "yz", "zx", "zy"), parts, strict=True)})
+        like = wider(*parts)
+        c = [float(p) if isinstance(p, np.ndarray) and p.ndim == 0 else p for p in parts]
+        lin = (1.0, c[0], c[1], c[2], 1.0, c[3], c[4], c[5], 1.0)
+        hosts = [_checks.host(p) for p in parts]
+        zero = all(h is not None and not np.any(h) for h in hosts)
+        return cls._from_kernel(_aff.build(lin, (0.0, 0.0, 0.0)), like, K.IDENTITY if zero else K.AFFINE)
 
     @classmethod
     def from_basis(cls, x_axis: Any, y_axis: Any, z_axis: Any, origin: Any = (0.0, 0.0, 0.0)) -> Transform:
         """The transform whose columns are the images of i, j, k and whose origin is ``origin``."""
-        cols = [_vec3(v, n) for v, n in ((x_axis, "x_axis"), (y_axis, "y_axis"), (z_axis, "z_axis"), (origin, "origin"))]
-        b = np.broadcast_arrays(*[_checks.to_numpy(c) for c in cols])
-        m = np.zeros((*b[0].shape[:-1], 4, 4), dtype=np.result_type(*b))
-        for j in range(4):
-            m[..., :3, j] = b[j]
-        m[..., 3, 3] = 1.0
+        names = ("x_axis", "y_axis", "z_axis", "origin")
+        cols = [_vec3(v, n) for v, n in zip((x_axis, y_axis, z_axis, origin), names, strict=True)]
+        _checks.broadcast_batch(**{n: tuple(c.shape[:-1]) for n, c in zip(names, cols, strict=True)})
+        x, y, z, o = (_lift.split(c) for c in cols)
+        lin = (x[0], y[0], z[0], x[1], y[1], z[1], x[2], y[2], z[2])
+        m = _lift.join(_aff.build(lin, o), wider(*cols), (4, 4))
         return cls._trusted(m, _infer_kind(m))
 
     @classmethod
@@ -276,9 +284,15 @@ class Transform(Frozen):
         matrices belong to :class:`xyzw.Projection`. The row is checked to 8·eps.
         """
         a = _checks.float_array(m, "m", (4, 4))
-        host = _checks.to_numpy(a)
-        last = host[..., 3, :]
         tol = 8 * _checks.eps(a.dtype)
+        host = _checks.host(a)
+        if host is None:  # lazy: the elements with a wrong last row come out NaN
+            xp = _checks.namespace(a)
+            row = xp.asarray([0.0, 0.0, 0.0, 1.0], dtype=a.dtype)
+            bad = xp.any(xp.abs(a[..., 3, :] - row) > tol, axis=-1)
+            fixed = xp.concat([a[..., :3, :], xp.broadcast_to(row, (*a.shape[:-2], 1, 4))], axis=-2)
+            return cls._trusted(_checks.poison(fixed, bad, 2), K.AFFINE)
+        last = host[..., 3, :]
         bad = np.any(np.abs(last - np.array([0.0, 0.0, 0.0, 1.0])) > tol, axis=-1)
         if np.any(bad):
             first = last[tuple(np.argwhere(np.atleast_1d(bad))[0])] if last.ndim > 1 else last
@@ -286,8 +300,13 @@ class Transform(Frozen):
                 f"last row of transformation matrix `m` must be [0, 0, 0, 1], got {np.array2string(first, separator=', ')} "
                 f"at batch index {format_indices(bad)}; a projective matrix belongs to xyzw.Projection"
             )
-        fixed = host.copy()
-        fixed[..., 3, :] = (0.0, 0.0, 0.0, 1.0)
+        if isinstance(a, np.ndarray):
+            fixed = host.copy()
+            fixed[..., 3, :] = (0.0, 0.0, 0.0, 1.0)
+        else:  # the exact last row, keeping the array's namespace, device and autodiff graph
+            xp = _checks.namespace(a)
+            row = xp.asarray([0.0, 0.0, 0.0, 1.0], dtype=a.dtype, device=_device(a))
+            fixed = xp.concat([a[..., :3, :], xp.broadcast_to(row, (*a.shape[:-2], 1, 4))], axis=-2)
         return cls._trusted(fixed, _infer_kind(fixed))
 
     # --- accessors ------------------------------------------------------
@@ -458,10 +477,11 @@ class Transform(Frozen):
         elif k is K.TRANSLATION:
             out = rule(_aff.inverse_translation)
         elif k is K.SCALE:
-            d = _checks.to_numpy(self.matrix)[..., [0, 1, 2], [0, 1, 2]]
-            zero = np.any(d == 0, axis=-1)
-            if np.any(zero):
-                raise SingularMatrixError(f"cannot invert a scale with a zero factor at batch index {format_indices(zero)}")
+            h = _checks.host(self.matrix)
+            if h is not None:
+                zero = np.any(h[..., [0, 1, 2], [0, 1, 2]] == 0, axis=-1)
+                if np.any(zero):
+                    raise SingularMatrixError(f"cannot invert a scale with a zero factor at batch index {format_indices(zero)}")
             out = rule(_aff.inverse_scale)
         elif k in (K.ROTATION, K.RIGID, K.ORTHOGONAL):
             out = rule(_aff.inverse_orthogonal)
@@ -476,7 +496,7 @@ class Transform(Frozen):
     # --- analysis ---------------------------------------------------------------
     def classify(self, atol: float | None = None) -> linalg.Classification:
         """Per-element flags (see :class:`xyzw.linalg.Classification`)."""
-        return linalg.classify_array(_checks.to_numpy(self.matrix), atol)
+        return linalg.classify(self.matrix, atol)
 
     def decompose(self) -> Decomposition:
         """``(translation, rotation, scale, shear)`` with T = T(t) · R · Sh(shear) · S(scale).
@@ -487,42 +507,38 @@ class Transform(Frozen):
         """
         from .rotation import Rotation
 
-        lin = _checks.to_numpy(self.linear)
-        sv = np.linalg.svd(lin, compute_uv=False)
-        bad = sv[..., -1] <= 3 * _checks.eps(lin.dtype) * sv[..., 0]
-        if np.any(bad):
-            raise SingularMatrixError(f"cannot decompose a transform whose linear part is singular (batch index {format_indices(bad)})")
-        q, u = _mat.gram_schmidt3(_lift.split_matrix(lin))
-        qa = _lift.join(q, lin, (3, 3))
-        ua = _lift.join(u, lin, (3, 3))
-        d = np.stack([ua[..., 0, 0], ua[..., 1, 1], ua[..., 2, 2]], axis=-1)
-        shear = np.stack([ua[..., 0, 1] / ua[..., 1, 1], ua[..., 0, 2] / ua[..., 2, 2], ua[..., 1, 2] / ua[..., 2, 2]], axis=-1)
-        flip = np.linalg.det(qa) < 0
-        qa = qa.copy()
-        qa[..., :, 0] = np.where(flip[..., None], -qa[..., :, 0], qa[..., :, 0])
-        d[..., 0] = np.where(flip, -d[..., 0], d[..., 0])
-        shear[..., 0] = np.where(flip, -shear[..., 0], shear[..., 0])
-        shear[..., 1] = np.where(flip, -shear[..., 1], shear[..., 1])
+        lin = self.linear
+        h = _checks.host(lin)
+        if h is not None:
+            sv = np.linalg.svd(h, compute_uv=False)
+            bad = sv[..., -1] <= 3 * _checks.eps(lin.dtype) * sv[..., 0]
+            if np.any(bad):
+                raise SingularMatrixError(f"cannot decompose a transform whose linear part is singular (batch index {format_indices(bad)})")
+        parts = _lift.join(_decompose_kernel(_lift.split_matrix(self.matrix)), self.matrix)
         return Decomposition(
-            translation=readonly(np.array(self.translation)),
-            rotation=Rotation.from_matrix(qa, orthonormalize=True),
-            scale=readonly(d),
-            shear=readonly(shear),
+            translation=readonly(parts[..., 0:3] + 0.0),
+            rotation=Rotation.from_matrix(_reshape(parts[..., 3:12], (*parts.shape[:-1], 3, 3)), orthonormalize=True),
+            scale=readonly(parts[..., 12:15] + 0.0),
+            shear=readonly(parts[..., 15:18] + 0.0),
         )
 
     def orthonormalized(self, method: str = "svd") -> Transform:
         """The same translation with L replaced by its nearest orthogonal matrix (repairs matrix creep)."""
         q = linalg.orthonormalize(self.linear, method=method)
-        out = _checks.to_numpy(self.matrix).copy()
-        out[..., :3, :3] = q
-        refl = np.any(np.linalg.det(q) < 0)
-        has_t = bool(np.any(out[..., :3, 3] != 0))
-        kind = K.ORTHOGONAL if refl else (K.RIGID if has_t else K.ROTATION)
+        out = _lift.join(_aff.build(_lift.split_matrix(q), _lift.split(self.translation)), q, (4, 4))
+        hq, ht = _checks.host(q), _checks.host(self.translation)
+        if hq is None or ht is None:
+            kind = K.ORTHOGONAL
+        else:
+            refl = np.any(np.linalg.det(hq) < 0)
+            has_t = bool(np.any(ht != 0))
+            kind = K.ORTHOGONAL if refl else (K.RIGID if has_t else K.ROTATION)
         return Transform._trusted(out, kind, self.to, self.frm)
 
     def allclose(self, other: Transform, atol: float | None = None) -> bool:
         """True when every matrix entry agrees within ``atol`` (default 1e-12 float64, 1e-5 float32)."""
         tol = atol if atol is not None else (1e-5 if _checks.is_float32(self.matrix) else 1e-12)
+        _checks.require_concrete(self.matrix, "allclose")
         return bool(np.allclose(_checks.to_numpy(self.matrix), _checks.to_numpy(other.matrix), rtol=0, atol=tol))
 
 
@@ -537,10 +553,34 @@ def _affine_from_inverse_linear(li: Any, t: Any) -> Any:
     return _aff.build(li, (-u[0], -u[1], -u[2]))
 
 
+def _decompose_kernel(m: Any) -> Any:
+    """(t, Q, scale, shear) of L = Q K D by Gram–Schmidt; a reflection goes to a negative x scale."""
+    q, u = _mat.gram_schmidt3(_aff.linear(m))
+    t = _aff.translation_of(m)
+    flip = _mat.det(q, 3) < 0
+    sign = num.where(flip, -1.0, 1.0)
+    q = (q[0] * sign, q[1], q[2], q[3] * sign, q[4], q[5], q[6] * sign, q[7], q[8])
+    scale = (u[0] * sign, u[4], u[8])
+    shear = (u[1] / u[4] * sign, u[2] / u[8] * sign, u[5] / u[8])
+    return (*t, *q, *scale, *shear)
+
+
+def _reshape(a: Any, shape: tuple[int, ...]) -> Any:
+    return a.reshape(shape) if isinstance(a, np.ndarray) else _checks.namespace(a).reshape(a, shape)
+
+
+def _device(a: Any) -> Any:
+    import array_api_compat
+
+    return array_api_compat.device(a)
+
+
 def _infer_kind(m: Any) -> TransformKind:
-    """The smallest kind that holds every element to working precision."""
-    c = linalg.classify_array(m, None)
-    host = _checks.to_numpy(m)
+    """The smallest kind that holds every element to working precision (affine for lazy arrays)."""
+    host = _checks.host(m)
+    if host is None:
+        return K.AFFINE
+    c = linalg.classify_array(host, None)
     lin = host[..., :3, :3]
     has_t = bool(np.any(c.translation))
     if np.all(lin == np.eye(3)):

@@ -75,6 +75,13 @@ def call(kernel: Any, *arrays: Any, out: str = "vec", trailing: tuple[int, ...] 
                 if trailing is not None:
                     res_arr = res_arr.reshape(*res_arr.shape[:-1], *trailing)
                 return readonly(res_arr)
+    for a in arrays:
+        if type(a) is not np.ndarray:
+            from . import _dask
+
+            if _dask.any_dask(arrays, params):
+                return _dask.call(kernel, arrays, out, trailing, matrix, params)
+            break
     if matrix is None:
         comps = [_lift.split(a) for a in arrays]
     else:

@@ -28,7 +28,9 @@ import numpy as np
 
 from . import _checks, linalg
 from ._kernels import camera as _cam
+from ._kernels import mat as _mat
 from ._kernels import projection as _proj
+from ._kernels import vec as _vec
 from ._value import Frozen, call, readonly
 from .errors import DegenerateInputError, XyzwError, format_indices
 from .transform import Transform, TransformKind
@@ -45,19 +47,29 @@ def _forward_sign(forward: Any) -> float:
 
 def _v3(x: Any, name: str) -> Any:
     if isinstance(x, (Point, Vector)):
-        return _checks.to_numpy(x.array)
-    return _checks.to_numpy(_checks.float_array(x, name, (3,), keep=False))
+        return x.array
+    return _checks.float_array(x, name, (3,), keep=False)
+
+
+def _v3_host(x: Any, name: str) -> Any:
+    return _checks.to_numpy(_v3(x, name))
 
 
 def _nonzero(v: Any, name: str) -> None:
-    zero = ~np.any(v != 0, axis=-1)
+    h = _checks.host(v)
+    if h is None:  # lazy: a zero vector gives NaN (0/0) in the view matrix
+        return
+    zero = ~np.any(h != 0, axis=-1)
     if np.any(zero):
         raise DegenerateInputError(f"`{name}` has zero length at batch index {format_indices(zero)}")
 
 
 def _parallel_check(a: Any, b: Any, name_a: str, name_b: str, dtype: Any) -> None:
-    s = np.asarray(call(_cam.sin_between, a, b, out="scalar"))
-    limit = 1e-3 if _checks.is_float32(np.zeros(0, dtype)) else 1e-6
+    s = _checks.host(call(_cam.sin_between, a, b, out="scalar"))
+    if s is None:
+        return
+    s = np.asarray(s)
+    limit = 1e-3 if _checks.eps(dtype) > 1e-10 else 1e-6
     if np.any(s < limit):
         ang = float(np.min(np.arcsin(np.clip(s, 0, 1))))
         raise DegenerateInputError(
@@ -114,7 +126,8 @@ class Camera(Frozen):
         t = _v3(target, "target")
         up_a = _v3(up, "up")
         d = t - e
-        same = np.all(d == 0, axis=-1)
+        hd = _checks.host(d)
+        same = np.all(hd == 0, axis=-1) if hd is not None else False
         if np.any(same):
             raise DegenerateInputError(
                 f"look_at: `eye` and `target` coincide at batch index {format_indices(same)}; the view direction is undefined"
@@ -140,10 +153,10 @@ class Camera(Frozen):
 
     @property
     def position(self) -> Point:
-        return Point._trusted(readonly(np.array(self.pose.translation) + 0.0), "world")
+        return Point._trusted(readonly(self.pose.translation + 0.0), "world")
 
     def _axis(self, i: int) -> Vector:
-        return Vector._trusted(readonly(np.array(self.view.matrix[..., i, :3])), "world")
+        return Vector._trusted(readonly(self.view.matrix[..., i, :3] + 0.0), "world")
 
     @property
     def right(self) -> Vector:
@@ -166,16 +179,16 @@ class Camera(Frozen):
         return self.view.shape
 
     def __repr__(self) -> str:
-        return f"Camera(position={self.position.array.tolist()}, forward={self.forward.array.round(6).tolist()}, looks along {self.forward_axis})"
+        pos, fwd = _checks.to_numpy(self.position.array), _checks.to_numpy(self.forward.array)
+        return f"Camera(position={pos.tolist()}, forward={fwd.round(6).tolist()}, looks along {self.forward_axis})"
 
     def ray(self, pixels: Any, projection: Projection, viewport: Viewport) -> tuple[Any, Any]:
         """World-space rays through ``pixels`` ``(..., 2)``: (origins on the near plane, unit directions)."""
-        px = _checks.to_numpy(_checks.float_array(pixels, "pixels", (2,)))
+        px = _checks.float_array(pixels, "pixels", (2,))
         d0, d1 = projection.depth_range
-        near_pts = unproject(px, np.full(px.shape[:-1], d0), self, projection, viewport)
-        mid = unproject(px, np.full(px.shape[:-1], (d0 + d1) / 2), self, projection, viewport)
-        direction = mid - near_pts
-        return readonly(near_pts), readonly(direction / np.linalg.norm(direction, axis=-1, keepdims=True))
+        near_pts = unproject(px, d0, self, projection, viewport)
+        mid = unproject(px, (d0 + d1) / 2, self, projection, viewport)
+        return readonly(near_pts), readonly(call(_vec.normalize, mid - near_pts))
 
 
 class Projection(Frozen):
@@ -297,12 +310,17 @@ class Viewport(Frozen):
         self._init(width=int(width), height=int(height))
 
     def to_pixels(self, ndc_xy: Any) -> Any:
-        a = np.asarray(ndc_xy, dtype=float)
-        return np.stack([(a[..., 0] + 1) * 0.5 * self.width, (1 - a[..., 1]) * 0.5 * self.height], axis=-1)
+        a = _checks.float_array(ndc_xy, "ndc_xy", (2,), keep=False)
+        return call(_proj.ndc_to_pixels, a, self.size_like(a))
 
     def to_ndc(self, pixels: Any) -> Any:
-        a = np.asarray(pixels, dtype=float)
-        return np.stack([2 * a[..., 0] / self.width - 1, 1 - 2 * a[..., 1] / self.height], axis=-1)
+        a = _checks.float_array(pixels, "pixels", (2,), keep=False)
+        return call(_proj.pixels_to_ndc, a, self.size_like(a))
+
+    def size_like(self, a: Any) -> Any:
+        """(width, height) as an array in the namespace of ``a``."""
+        size = np.array([float(self.width), float(self.height)])
+        return size if isinstance(a, np.ndarray) else _checks.from_host(size, a)
 
     def __repr__(self) -> str:
         return f"Viewport({self.width}, {self.height})"
@@ -320,14 +338,14 @@ class Frustum:
         self.planes = readonly(planes / np.where(norms == 0, 1.0, norms))
 
     def contains(self, points: Any) -> Any:
-        """True for points inside (or on) the frustum."""
-        p = _v3(points, "points")
+        """True for points inside (or on) the frustum (NumPy)."""
+        p = _v3_host(points, "points")
         d = p @ self.planes[:, :3].T + self.planes[:, 3]
         return readonly(np.all(d >= 0, axis=-1))
 
     def cull_spheres(self, centers: Any, radii: Any) -> Any:
         """True for bounding spheres that may be visible (not entirely outside one plane)."""
-        c = _v3(centers, "centers")
+        c = _v3_host(centers, "centers")
         r = np.asarray(_checks.float_array(radii, "radii"))
         d = c @ self.planes[:, :3].T + self.planes[:, 3]
         return readonly(np.all(d >= -r[..., None], axis=-1))
@@ -350,32 +368,39 @@ def project(points_world: Any, camera: Camera, projection: Projection, viewport:
     """
     _check_pair(camera, projection)
     p = _v3(points_world, "points_world")
-    M = np.asarray(projection.matrix) @ np.asarray(camera.view.matrix)
-    h = np.einsum("...ij,...j->...i", M[..., :3], p) + M[..., :, 3]
-    w = h[..., 3]
-    front = w > 0
-    safe = np.where(front, w, 1.0)
-    ndc = h[..., :3] / safe[..., None]
+    clip = _clip_matrix(camera, projection, p)
     lo, hi = sorted(projection.depth_range)
-    inside = front & np.all(np.abs(ndc[..., :2]) <= 1, axis=-1) & (ndc[..., 2] >= lo) & (ndc[..., 2] <= hi)
-    px = viewport.to_pixels(ndc[..., :2])
-    px = np.where(front[..., None], px, np.nan)
-    depth = np.where(front, ndc[..., 2], np.nan)
+    out = call(_proj.project_point, clip, p, viewport.size_like(p), matrix=(True, False, False))
+    px, depth, w = out[..., 0:2], out[..., 2], out[..., 3]
+    front = w > 0
+    with np.errstate(invalid="ignore"):  # NaN pixels behind the camera compare false
+        ndc_x = px[..., 0] * (2.0 / viewport.width) - 1.0
+        ndc_y = 1.0 - px[..., 1] * (2.0 / viewport.height)
+        inside = front & (abs(ndc_x) <= 1 + 1e-12) & (abs(ndc_y) <= 1 + 1e-12) & (depth >= lo) & (depth <= hi)
     return readonly(px), readonly(depth), readonly(inside)
+
+
+def _clip_matrix(camera: Camera, projection: Projection, like: Any) -> Any:
+    """P · V in the namespace of ``like`` (the projection's matrix is NumPy float64)."""
+    pm = projection.matrix if isinstance(like, np.ndarray) else _checks.from_host(projection.matrix, like)
+    return call(_mat4_product, pm, camera.view.matrix, matrix=(True, True), trailing=(4, 4))
+
+
+def _mat4_product(a: Any, b: Any) -> Any:
+    return _mat.matmul(a, b, 4)
 
 
 def unproject(pixels: Any, depth: Any, camera: Camera, projection: Projection, viewport: Viewport) -> Any:
     """(pixels, NDC depth) → world points: the inverse of :func:`project`."""
     _check_pair(camera, projection)
-    px = _checks.to_numpy(_checks.float_array(pixels, "pixels", (2,)))
-    dz = _checks.to_numpy(_checks.float_array(depth, "depth"))
-    ndc = viewport.to_ndc(px)
-    b = np.broadcast_arrays(ndc[..., 0], ndc[..., 1], dz)
-    h = np.stack([b[0], b[1], b[2], np.ones_like(b[0])], axis=-1)
-    M = np.asarray(projection.matrix) @ np.asarray(camera.view.matrix)
-    Minv = linalg.inverse(M, name="projection @ view")
-    world = np.einsum("...ij,...j->...i", Minv, h)
+    px = _checks.float_array(pixels, "pixels", (2,), keep=False)
+    dz = _checks.float_array(depth, "depth", keep=False)
+    _checks.broadcast_batch(pixels=tuple(px.shape[:-1]), depth=tuple(dz.shape))
+    clip_inv = linalg.inverse(_clip_matrix(camera, projection, px), name="projection @ view")
+    dv = float(dz) if isinstance(dz, np.ndarray) and dz.ndim == 0 else dz
+    world = call(_proj.unproject_pixel, clip_inv, px, viewport.size_like(px), matrix=(True, False, False), depth=dv)
     w = world[..., 3]
-    if np.any(w == 0):
+    hw = _checks.host(w)
+    if hw is not None and np.any(hw == 0):
         raise DegenerateInputError("unproject: depth at the far plane of an infinite projection is a point at infinity")
     return readonly(world[..., :3] / w[..., None])

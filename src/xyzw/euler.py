@@ -163,9 +163,14 @@ class Euler(Frozen):
         which :meth:`from_rotation` applies the gimbal-lock rule. No warning is emitted.
         """
         tol = lock_tolerance(self.angles.dtype) if atol is None else float(atol)
-        mid = _checks.to_numpy(self.angles)[..., 1]
-        m = np.abs(np.mod(mid + np.pi / 2, np.pi) - np.pi / 2) if self.proper else np.abs(np.mod(mid, np.pi) - np.pi / 2)
-        return readonly(np.asarray(m <= tol))
+        mid = self.angles[..., 1]
+        if isinstance(mid, np.ndarray | np.floating):
+            m = np.abs(np.mod(mid + np.pi / 2, np.pi) - np.pi / 2) if self.proper else np.abs(np.mod(mid, np.pi) - np.pi / 2)
+            return readonly(np.asarray(m <= tol))
+        xp = _checks.namespace(mid)
+        shifted = mid + np.pi / 2 if self.proper else mid
+        m = xp.abs(shifted - np.pi * xp.floor(shifted / np.pi) - np.pi / 2)
+        return m <= tol
 
     def lerp(self, other: Euler, t: Any) -> Euler:
         """Each angle along its shortest arc: a + t · wrap(b − a) (the course's fix for the long way round)."""

@@ -171,6 +171,8 @@ def orthonormalize(m: Any, method: str = "svd") -> Any:
         raise ValueError(f"`method` must be 'svd' or 'gram-schmidt', got {method!r}")
     if method == "gram-schmidt" and n != 3:
         raise ShapeError(f"method='gram-schmidt' takes (..., 3, 3) matrices, got {tuple(a.shape)}")
+    if type(a).__module__.startswith("dask"):  # per chunk, on NumPy blocks of whole matrices
+        return a.rechunk({a.ndim - 2: -1, a.ndim - 1: -1}).map_blocks(orthonormalize, method=method, dtype=a.dtype)
     xp = _checks.namespace(a)
     if xp is np:
         u, sv, vt = np.linalg.svd(a)

@@ -16,6 +16,7 @@ import numpy as np
 
 from . import _checks, _lift, linalg
 from ._kernels import mat as _mat
+from ._kernels import num
 from ._kernels import quat as _q
 from ._value import Frozen, array_repr, call, readonly, wider
 from .errors import DegenerateInputError, FrameMismatchError, NotARotationError, ShapeError, format_indices
@@ -40,7 +41,9 @@ def _normalized(a: Any, name: str, kernel: Any) -> Any:
             out = call(kernel, a)
     except ZeroDivisionError:  # a single value runs on Python floats, where 0/0 raises
         raise DegenerateInputError(f"Cannot normalize `{name}`: zero norm at batch index [()]") from None
-    host = _checks.to_numpy(out)
+    host = _checks.host(out)
+    if host is None:  # lazy: a zero quaternion comes out NaN (0/0)
+        return out
     with np.errstate(all="ignore"):
         clean = bool(np.isfinite(np.add.reduce(host, axis=None))) if host.size else True
     if not clean:
@@ -121,7 +124,9 @@ class Rotation(Frozen):
         a = _checks.float_array(m, "matrix", (3, 3), keep=False)
         if assume_valid:
             return cls._trusted(call(_q.from_matrix, a, matrix=(True,)))
-        host = _checks.to_numpy(a).astype(np.float64, copy=False)
+        if not isinstance(a, np.ndarray):
+            return cls._trusted(_from_foreign_matrix(a, orthonormalize, atol))
+        host = a.astype(np.float64, copy=False)
         d, err = linalg.rotation_measures(host)  # huge entries measure as inf and are refused below
         nonpos = ~(d > 0)
         if np.any(nonpos):
@@ -148,21 +153,13 @@ class Rotation(Frozen):
             r = u @ vt
             host = host.copy()
             host[creep] = r
-        src = host.astype(a.dtype) if isinstance(a, np.ndarray) else a
-        if not isinstance(a, np.ndarray) and np.any(creep):
-            import array_api_compat
-
-            src = array_api_compat.array_namespace(a).asarray(host, dtype=a.dtype)
-        return cls._trusted(call(_q.from_matrix, src, matrix=(True,)))
+        return cls._trusted(call(_q.from_matrix, host.astype(a.dtype), matrix=(True,)))
 
     @classmethod
     def from_axis_angle(cls, axis: Any, angle: Any) -> Rotation:
         """The rotation by ``angle`` (radians, right-handed) about ``axis`` (normalised; zero raises)."""
         ax = _vec3(axis, "axis")
-        if np.any(np.all(_checks.to_numpy(ax) == 0, axis=-1)):
-            raise DegenerateInputError(
-                f"`axis` must be non-zero (zero at batch index {format_indices(np.all(_checks.to_numpy(ax) == 0, axis=-1))})"
-            )
+        _nonzero(ax, "`axis` must be non-zero (zero at batch index {})")
         th = _checks.float_array(angle, "angle")
         _checks.broadcast_batch(axis=tuple(ax.shape[:-1]), angle=tuple(th.shape))
         from ._kernels import vec as _v
@@ -196,9 +193,7 @@ class Rotation(Frozen):
         """
         va, vb = _vec3(a, "a"), _vec3(b, "b")
         for v, n in ((va, "a"), (vb, "b")):
-            z = np.all(_checks.to_numpy(v) == 0, axis=-1)
-            if np.any(z):
-                raise DegenerateInputError(f"Cannot align zero-length vector `{n}` (batch index {format_indices(z)})")
+            _nonzero(v, f"Cannot align zero-length vector `{n}` (batch index {{}})")
         _checks.broadcast_batch(a=tuple(va.shape[:-1]), b=tuple(vb.shape[:-1]))
         tol = 8 * _checks.eps(wider(va, vb).dtype)
         return cls._trusted(call(_q.from_two_vectors, va, vb, tol=tol))
@@ -417,14 +412,16 @@ class Rotation(Frozen):
     @classmethod
     def mean(cls, rotations: Rotation, weights: Any = None) -> Rotation:
         """The chordal L2 mean (Markley): the eigenvector of Σ wᵢ qᵢ qᵢᵀ with the largest eigenvalue."""
-        q = _checks.to_numpy(rotations.wxyz).reshape(-1, 4).astype(np.float64)
+        a = rotations.wxyz
+        if type(a).__module__.startswith("dask"):  # the mean is one value: reduce, then finish on the host
+            a = np.asarray(a.compute())
+        if not isinstance(a, np.ndarray):
+            return cls._trusted(_mean_foreign(a, weights))
+        q = a.reshape(-1, 4).astype(np.float64)
         if q.shape[0] == 0:
             raise DegenerateInputError("cannot average an empty batch of `rotations`")
         w = np.ones(q.shape[0]) if weights is None else _checks.to_numpy(_checks.float_array(weights, "weights")).reshape(-1)
-        if w.shape[0] != q.shape[0]:
-            raise ShapeError(f"Expected `weights` to have {q.shape[0]} entries (one per rotation), got {w.shape[0]}")
-        if np.any(w < 0) or not np.any(w > 0):
-            raise DegenerateInputError("`weights` must be non-negative with a positive sum")
+        _check_weights(w, q.shape[0])
         mtx = np.einsum("n,ni,nj->ij", w, q, q)
         _, vecs = np.linalg.eigh(mtx)
         return cls._trusted(call(_q.normalize, vecs[:, -1].astype(rotations.dtype)))
@@ -436,11 +433,99 @@ class Rotation(Frozen):
     def isclose(self, other: Rotation, atol: float | None = None) -> Any:
         """Per element: the angle between the rotations ≤ ``atol`` (q ≡ −q)."""
         tol = default_atol(self.wxyz) if atol is None else float(atol)
-        return readonly(np.asarray(_checks.to_numpy(self.angle_to(other)) <= tol))
+        ang = self.angle_to(other)
+        return readonly(np.asarray(ang <= tol)) if isinstance(ang, np.ndarray) else ang <= tol
 
     def allclose(self, other: Rotation, atol: float | None = None) -> bool:
         """True when every element is within ``atol`` radians of ``other`` (default 1e-8, float32 3e-4)."""
-        return bool(np.all(self.isclose(other, atol)))
+        _checks.require_concrete(self.wxyz, "allclose")
+        return bool(np.all(_checks.to_numpy(self.isclose(other, atol))))
+
+
+def _nonzero(v: Any, message: str) -> None:
+    """Raise DegenerateInputError (``message`` formatted with the indices) where a vector is zero."""
+    h = _checks.host(v)
+    if h is None:  # lazy: a zero vector comes out NaN (0/0)
+        return
+    z = np.all(h == 0, axis=-1)
+    if np.any(z):
+        raise DegenerateInputError(message.format(format_indices(z)))
+
+
+def _check_weights(w: Any, n: int) -> None:
+    if w.shape[0] != n:
+        raise ShapeError(f"Expected `weights` to have {n} entries (one per rotation), got {w.shape[0]}")
+    if np.any(w < 0) or not np.any(w > 0):
+        raise DegenerateInputError("`weights` must be non-negative with a positive sum")
+
+
+def _mean_foreign(a: Any, weights: Any) -> Any:
+    """Markley's mean in the array's own namespace (eigh is differentiable where the top eigenvalue is simple)."""
+    xp = _checks.namespace(a)
+    q = xp.reshape(a, (-1, 4))
+    if q.shape[0] == 0:
+        raise DegenerateInputError("cannot average an empty batch of `rotations`")
+    if weights is None:
+        w = xp.ones((q.shape[0],), dtype=a.dtype)
+    else:
+        w = xp.reshape(_checks.float_array(weights, "weights"), (-1,))
+        hw = _checks.host(w)
+        if hw is not None:
+            _check_weights(hw, q.shape[0])
+    mtx = xp.matmul(xp.permute_dims(q * w[:, None], (1, 0)), q)
+    _, vecs = xp.linalg.eigh(mtx)
+    top = vecs[:, -1]
+    return call(_q.normalize, top * xp.where(top[0] < 0, -1.0, 1.0))
+
+
+def _from_foreign_matrix(a: Any, orthonormalize: bool, atol: float | None) -> Any:
+    """Rotation.from_matrix for arrays other than NumPy, in their namespace.
+
+    Matrices within tolerance are projected onto SO(3) by Newton's iteration for the
+    polar factor, X ← (X + X⁻ᵀ)/2, which an exact rotation leaves unchanged (so its
+    gradient is exact too) and which reaches working precision in three steps from
+    the tolerance; ``orthonormalize=True`` runs it with Higham's scaling, to the
+    polar factor of any matrix of positive determinant. Eager arrays raise as NumPy
+    does; on lazy arrays the rejected elements come out NaN.
+    """
+    d, err = linalg.rotation_measures(a)
+    tol = linalg._default_atol(a) if atol is None else float(atol)
+    bad = ~(d > 0) if orthonormalize else ~(d > 0) | (err > tol)
+    hb = _checks.host(bad)
+    if hb is not None and np.any(hb):
+        hd, he = _checks.to_numpy(d), _checks.to_numpy(err)
+        i = tuple(np.argwhere(np.atleast_1d(hb))[0]) if hb.ndim else ()
+        if not np.atleast_1d(hd > 0)[i if hb.ndim else 0]:
+            raise NotARotationError(
+                f"Non-positive determinant (left-handed or null coordinate frame) in rotation matrix `matrix` "
+                f"at batch index {format_indices(hb)}: det={float(np.asarray(hd)[i]):.6g}"
+            )
+        raise NotARotationError(
+            f"`matrix` is not a rotation at batch index {format_indices(hb)}: max |RᵀR − I| = "
+            f"{float(np.asarray(he)[i]):.2e} > tol {tol:.0e}, det = {float(np.asarray(hd)[i]):.6g}. "
+            "Pass orthonormalize=True to project onto the nearest rotation, or remove scale first "
+            "(Transform.decompose)."
+        )
+    steps = 12 if orthonormalize else 3
+    m = call(_polar, a, matrix=(True,), trailing=(3, 3), steps=steps, scaled=orthonormalize)
+    q = call(_q.from_matrix, m, matrix=(True,))
+    return q if hb is not None else _checks.poison(q, bad, 1)
+
+
+def _polar(m: Any, steps: int, scaled: bool) -> Any:
+    """The orthogonal polar factor by Newton's iteration X ← (γX + X⁻ᵀ/γ)/2 (γ = 1 unscaled)."""
+    x = m
+    for _ in range(steps):
+        inv, _d = _mat.inverse(x, 3)
+        inv_t = _mat.transpose(inv, 3)
+        if scaled:
+            fx = num.sqrt(sum(c * c for c in x))
+            fi = num.sqrt(sum(c * c for c in inv))
+            g = num.sqrt(fi / fx)
+            x = tuple((g * a + b / g) * 0.5 for a, b in zip(x, inv_t, strict=True))
+        else:
+            x = tuple((a + b) * 0.5 for a, b in zip(x, inv_t, strict=True))
+    return x
 
 
 def _compose(a: Any, b: Any) -> Any:

@@ -9,6 +9,10 @@ from __future__ import annotations
 
 from typing import Any
 
+from . import mat, num
+
+M4 = tuple[Any, ...]
+
 
 def frustum(
     left: Any, right: Any, bottom: Any, top: Any, near: Any, far: Any, s: float, d0: float, d1: float, infinite: bool
@@ -41,3 +45,37 @@ def orthographic(left: Any, right: Any, bottom: Any, top: Any, near: Any, far: A
         0.0, 0.0, s * k, d0 - k * near,
         0.0, 0.0, 0.0, 1.0,
     )  # fmt: skip
+
+
+def project_point(m: M4, p: Any, size: Any) -> tuple[Any, Any, Any, Any]:
+    """Clip matrix M = P·V applied to (p, 1), divided by w and mapped to pixels:
+    (x_px, y_px, z_ndc, w) for an image of ``size`` = (width, height). Points with
+    w ≤ 0 (behind the camera) get NaN pixels and depth."""
+    width, height = size
+    h = mat.matvec(m, (p[0], p[1], p[2], 1.0), 4)
+    w = h[3]
+    front = w > 0
+    safe = num.where(front, w, 1.0)
+    nan = float("nan")
+    x = num.where(front, (h[0] / safe + 1.0) * 0.5 * width, nan)
+    y = num.where(front, (1.0 - h[1] / safe) * 0.5 * height, nan)
+    z = num.where(front, h[2] / safe, nan)
+    return x, y, z, w
+
+
+def ndc_to_pixels(a: Any, size: Any) -> tuple[Any, Any]:
+    """x_px = (x + 1)/2 · width, y_px = (1 − y)/2 · height (origin top-left, y down)."""
+    width, height = size
+    return (a[0] + 1.0) * 0.5 * width, (1.0 - a[1]) * 0.5 * height
+
+
+def pixels_to_ndc(a: Any, size: Any) -> tuple[Any, Any]:
+    """The inverse of :func:`ndc_to_pixels`."""
+    width, height = size
+    return 2.0 * a[0] / width - 1.0, 1.0 - 2.0 * a[1] / height
+
+
+def unproject_pixel(m_inv: M4, px: Any, size: Any, depth: Any) -> tuple[Any, Any, Any, Any]:
+    """(P·V)⁻¹ (x_ndc, y_ndc, depth, 1): homogeneous world coordinates of a pixel at an NDC depth."""
+    x, y = pixels_to_ndc(px, size)
+    return mat.matvec(m_inv, (x, y, depth, 1.0), 4)

@@ -1,0 +1,78 @@
+"""Dask arrays: a kernel runs once per chunk, on NumPy blocks, through the fused loop.
+
+``call`` (in :mod:`xyzw._value`) hands any operation with a Dask input here.
+The batch axes are chunked as the user chose; the component axes (3, 4 or
+4x4) become one chunk each, so every block holds whole values. Each block is
+a NumPy batch, so large blocks run through the compiled loop of
+:mod:`xyzw._fused` on the worker. Nothing is computed until the user asks:
+the result is a Dask array of the broadcast batch shape.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+
+def is_dask(x: Any) -> bool:
+    return type(x).__module__.startswith("dask")
+
+
+def any_dask(arrays: tuple[Any, ...], params: dict[str, Any]) -> bool:
+    return any(type(a) is not np.ndarray and is_dask(a) for a in arrays) or any(is_dask(v) for v in params.values())
+
+
+def _tails(arrays: tuple[Any, ...], matrix: tuple[bool, ...] | None) -> list[int]:
+    return [2 if (matrix is not None and matrix[i]) else 1 for i in range(len(arrays))]
+
+
+def call(kernel: Any, arrays: tuple[Any, ...], out: str, trailing: tuple[int, ...] | None,
+         matrix: tuple[bool, ...] | None, params: dict[str, Any]) -> Any:  # fmt: skip
+    """``kernel`` over Dask (and NumPy) inputs as one ``blockwise`` task per chunk."""
+    import dask.array as da
+
+    from ._value import call as value_call
+
+    tails = _tails(arrays, matrix)
+    batches = [tuple(a.shape[: a.ndim - t]) for a, t in zip(arrays, tails, strict=True)]
+    dyn = {k: v for k, v in params.items() if is_dask(v) or (isinstance(v, np.ndarray) and v.ndim > 0)}
+    static = {k: v for k, v in params.items() if k not in dyn}
+    shape = tuple(np.broadcast_shapes(*batches, *(tuple(v.shape) for v in dyn.values())))
+    # the output's component shape, from the kernel on one stand-in value
+    with np.errstate(all="ignore"):
+        probe = value_call(
+            kernel,
+            *(np.ones((1, *a.shape[a.ndim - t :]), dtype=np.float64) for a, t in zip(arrays, tails, strict=True)),
+            out=out, trailing=trailing, matrix=matrix, **static, **{k: np.ones(1) for k in dyn},
+        )  # fmt: skip
+    out_tail = tuple(probe.shape[1:])
+    batch_ind = tuple(f"b{i}" for i in range(len(shape)))
+    args: list[Any] = []
+    slots: list[Any] = []  # per input: ("const", array) or ("block", position)
+    for j, (a, t) in enumerate(zip(arrays, tails, strict=True)):
+        if not is_dask(a) and a.ndim == t:
+            slots.append(("const", a))
+            continue
+        x = da.asarray(a)
+        x = da.broadcast_to(x, (*shape, *a.shape[a.ndim - t :])).rechunk({len(shape) + k: -1 for k in range(t)})
+        args += [x, (*batch_ind, *(f"t{j}_{k}" for k in range(t)))]
+        slots.append(("block", len(args) // 2 - 1))
+    dyn_slots: dict[str, int] = {}
+    for k, v in dyn.items():
+        x = da.broadcast_to(da.asarray(v), shape)
+        args += [x, batch_ind]
+        dyn_slots[k] = len(args) // 2 - 1
+    out_ind = (*batch_ind, *(f"o{k}" for k in range(len(out_tail))))
+    dtype = np.dtype(bool) if out == "bool" else np.result_type(*(a.dtype for a in arrays))
+
+    def block(*blocks: Any) -> Any:
+        ins = [s[1] if s[0] == "const" else blocks[s[1]] for s in slots]
+        extra = {k: blocks[i] for k, i in dyn_slots.items()}
+        res = value_call(kernel, *ins, out=out, trailing=trailing, matrix=matrix, **static, **extra)
+        return np.asarray(res, dtype=dtype)
+
+    return da.blockwise(
+        block, out_ind, *args, new_axes={f"o{k}": n for k, n in enumerate(out_tail)}, dtype=dtype, concatenate=True,
+        meta=np.empty((0,) * len(out_ind), dtype=dtype),
+    )  # fmt: skip

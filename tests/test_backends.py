@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import xyzw as xw
-from xyzw._kernels import affine, camera, mat, num, quat, vec
+from xyzw._kernels import affine, camera, mat, num, projection, quat, vec
 
 xp = pytest.importorskip("array_api_strict")
 
@@ -55,6 +55,10 @@ KERNELS = {
     "mat.matvec4": (lambda m, v: mat.matvec(m, v, 4), [(16,), (4,)]),
     "mat.transpose3": (lambda m: mat.transpose(m, 3), [(9,)]),
     "mat.gram_schmidt3": (lambda m: mat.gram_schmidt3(m)[0], [(9,)]),
+    "projection.project_point": (projection.project_point, [("aff",), (3,), (2,)]),
+    "projection.ndc_to_pixels": (projection.ndc_to_pixels, [(2,), (2,)]),
+    "projection.pixels_to_ndc": (projection.pixels_to_ndc, [(2,), (2,)]),
+    "projection.unproject_pixel": (projection.unproject_pixel, [("aff",), (2,), (2,), ()]),
     "affine.compose": (affine.compose, [("aff",), ("aff",)]),
     "affine.apply_point": (affine.apply_point, [("aff",), (3,)]),
     "affine.apply_vector": (affine.apply_vector, [("aff",), (3,)]),
@@ -157,7 +161,7 @@ def test_every_kernel_module_function_is_covered():
             if callable(f) and getattr(f, "__module__", "") == mod.__name__ and not attr.startswith("_"):
                 names.add(f"{prefix}.{attr}")
     covered = {k.split("_intrinsic")[0].split("_extrinsic")[0].rstrip("234") for k in KERNELS}
-    covered |= {k.replace("_tb", "").replace("_proper", "") for k in KERNELS}
+    covered |= {k.replace("_tb", "").replace("_proper", "").replace("_unscaled", "") for k in KERNELS}
     trivial = {
         "vec.neg",
         "vec.scale",

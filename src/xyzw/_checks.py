@@ -106,7 +106,10 @@ def check_finite(a: Any, name: str, n_trailing: int = 0) -> None:
     import array_api_compat
 
     xp = array_api_compat.array_namespace(a)
-    ok = bool(xp.all(xp.isfinite(a)))
+    ok_arr = xp.all(xp.isfinite(a))
+    if is_lazy(ok_arr):  # a concrete JAX array inside jax.jit: operations on it are traced
+        return
+    ok = bool(ok_arr)
     if not ok:
         bad = to_numpy(~xp.isfinite(a))
         if n_trailing:
@@ -180,13 +183,15 @@ def from_host(h: Any, like: Any, dtype: Any = None) -> Any:
 
     xp = array_api_compat.array_namespace(like)
     want = like.dtype if dtype is None else dtype
-    return xp.asarray(np.ascontiguousarray(h), dtype=want, device=array_api_compat.device(like))
+    return xp.asarray(np.array(h, copy=True), dtype=want, device=array_api_compat.device(like))
 
 
 def require_concrete(a: Any, what: str) -> None:
     """Analysis that needs the values on the host cannot run on a lazy array: say so."""
     if is_lazy(a):
-        raise TypeError(f"{what} needs concrete values (it decides on the host); call it outside jax.jit / jax.vmap, or .compute() a Dask array first")
+        raise TypeError(
+            f"{what} needs concrete values (it decides on the host); call it outside jax.jit / jax.vmap, or .compute() a Dask array first"
+        )
 
 
 def namespace(a: Any) -> Any:
@@ -200,6 +205,11 @@ def namespace(a: Any) -> Any:
 
 def _foreign(x: Any, name: str, trailing: tuple[int, ...], *, finite: bool) -> Any:
     import array_api_compat
+
+    if type(x).__module__.startswith("jax"):
+        from ._pytree import register_jax
+
+        register_jax()
 
     xp = array_api_compat.array_namespace(x)
     if xp.isdtype(x.dtype, "real floating"):

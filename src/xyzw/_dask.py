@@ -30,7 +30,7 @@ def _tails(arrays: tuple[Any, ...], matrix: tuple[bool, ...] | None) -> list[int
 def call(kernel: Any, arrays: tuple[Any, ...], out: str, trailing: tuple[int, ...] | None,
          matrix: tuple[bool, ...] | None, params: dict[str, Any]) -> Any:  # fmt: skip
     """``kernel`` over Dask (and NumPy) inputs as one ``blockwise`` task per chunk."""
-    import dask.array as da
+    import dask.array as da  # type: ignore[import-untyped]
 
     from ._value import call as value_call
 
@@ -44,7 +44,7 @@ def call(kernel: Any, arrays: tuple[Any, ...], out: str, trailing: tuple[int, ..
         probe = value_call(
             kernel,
             *(np.ones((1, *a.shape[a.ndim - t :]), dtype=np.float64) for a, t in zip(arrays, tails, strict=True)),
-            out=out, trailing=trailing, matrix=matrix, **static, **{k: np.ones(1) for k in dyn},
+            out=out, trailing=trailing, matrix=matrix, **{**static, **{k: np.ones(1) for k in dyn}},
         )  # fmt: skip
     out_tail = tuple(probe.shape[1:])
     batch_ind = tuple(f"b{i}" for i in range(len(shape)))

@@ -86,7 +86,9 @@ def join_scalar(c: Any, like: Any) -> Any:
     if isinstance(like, np.ndarray):
         return np.asarray(c, dtype=like.dtype)
     xp = num.namespace(like)
-    return xp.asarray(c, dtype=like.dtype)
+    if isinstance(c, (float, int, bool)):
+        return xp.asarray(c, dtype=like.dtype)
+    return c if c.dtype == like.dtype else xp.astype(c, like.dtype)
 
 
 def join_bool(c: Any, like: Any) -> Any:

@@ -36,9 +36,14 @@ def readonly(a: Any) -> Any:
 def wider(*arrays: Any) -> Any:
     """The argument whose dtype the others promote to (float64 beats float32)."""
     best = arrays[0]
-    if len(arrays) == 2 and arrays[1].dtype == best.dtype:
+    if len(arrays) == 2 and arrays[1].dtype == best.dtype and type(arrays[1]) is type(best):
         return best
     for a in arrays[1:]:
+        if type(a) is not type(best):
+            # another array library wins over NumPy, whose 0-d arrays are Python numbers given alongside
+            if type(best) is np.ndarray:
+                best = a
+            continue
         if _checks.eps(a.dtype) < _checks.eps(best.dtype):
             best = a
     return best

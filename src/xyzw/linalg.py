@@ -24,6 +24,7 @@ import numpy as np
 
 from . import _checks, _lift
 from ._kernels import mat as _mat
+from ._kernels import num
 from ._value import call, readonly
 from .errors import ShapeError, SingularMatrixError, format_indices
 
@@ -173,23 +174,62 @@ def orthonormalize(m: Any, method: str = "svd") -> Any:
         raise ShapeError(f"method='gram-schmidt' takes (..., 3, 3) matrices, got {tuple(a.shape)}")
     if type(a).__module__.startswith("dask"):  # per chunk, on NumPy blocks of whole matrices
         return a.rechunk({a.ndim - 2: -1, a.ndim - 1: -1}).map_blocks(orthonormalize, method=method, dtype=a.dtype)
+    host = _checks.host(a)
+    if host is not None:
+        u, sv, vt = np.linalg.svd(host)
+        bad = sv[..., -1] <= n * _checks.eps(a.dtype) * sv[..., 0]
+        if np.any(bad):
+            why = "no unique nearest orthogonal matrix" if method == "svd" else "its columns are not independent"
+            raise SingularMatrixError(f"`m` is rank-deficient at batch index {format_indices(bad)}: {why}")
+        if method == "svd" and isinstance(a, np.ndarray):
+            return readonly((u @ vt).astype(a.dtype, copy=False))
+    if method == "gram-schmidt":
+        return readonly(_lift.join(_mat.gram_schmidt3(_lift.split_matrix(a))[0], a, (3, 3)))
+    # other namespaces: a 2x2 in closed form; a 3x3 by Newton's iteration, differentiable
+    # (an SVD's gradient is NaN at repeated singular values, i.e. at every rotation)
+    out = call(_polar2, a, matrix=(True,), trailing=(2, 2)) if n == 2 else polar(a, steps=10, scaled=True)
+    if host is None:  # lazy: rank-deficient elements come out NaN
+        _inv, _d, cond = _inverse_unchecked(a)
+        out = _checks.poison(out, ~(cond <= 1.0 / (n * _checks.eps(a.dtype))), 2)
+    return readonly(out)
+
+
+def polar(a: Any, *, steps: int, scaled: bool) -> Any:
+    """The orthogonal polar factor of non-singular matrices in any array namespace, by Newton's
+    iteration X ← (γX + X⁻ᵀ/γ)/2, with Higham's scaling γ = √(‖X⁻¹‖_F/‖X‖_F) when ``scaled``.
+
+    An orthogonal matrix is a fixed point, so its derivative there is exact (an
+    SVD's gradient is NaN at repeated singular values, i.e. at every rotation).
+    From a matrix within 1e-5 of orthogonal three unscaled steps reach working
+    precision; ten scaled steps reach it from any conditioning up to 1e12. Written
+    with whole-matrix operations: unrolled component by component, the gradient of
+    ten steps takes XLA minutes to compile.
+    """
     xp = _checks.namespace(a)
-    if xp is np:
-        u, sv, vt = np.linalg.svd(a)
-    else:
-        u, sv, vt = xp.linalg.svd(a, full_matrices=False)
-    bad = sv[..., -1] <= n * _checks.eps(a.dtype) * sv[..., 0]
-    host_bad = _checks.host(bad)
-    if host_bad is not None and np.any(host_bad):
-        why = "no unique nearest orthogonal matrix" if method == "svd" else "its columns are not independent"
-        raise SingularMatrixError(f"`m` is rank-deficient at batch index {format_indices(host_bad)}: {why}")
-    if method == "svd":
-        out = u @ vt
-        out = out.astype(a.dtype, copy=False) if xp is np else out
-    else:
-        q, _ = _mat.gram_schmidt3(_lift.split_matrix(a))
-        out = _lift.join(q, a, (3, 3))
-    return readonly(out if host_bad is not None else _checks.poison(out, bad, 2))
+    x = a
+    for _ in range(steps):
+        inv_t = xp.matrix_transpose(xp.linalg.inv(x))
+        if scaled:
+            g = xp.sqrt(xp.sqrt(xp.sum(inv_t * inv_t, axis=(-2, -1))) / xp.sqrt(xp.sum(x * x, axis=(-2, -1))))[..., None, None]
+            x = (g * x + inv_t / g) * 0.5
+        else:
+            x = (x + inv_t) * 0.5
+    return x
+
+
+def _polar2(m: Any) -> Any:
+    """The orthogonal polar factor of a 2x2: [[a, b], [c, d]] → the rotation or reflection nearest to it."""
+    a, b, c, d = m
+    det = a * d - b * c
+    # proper part: rotation by atan2(c − b, a + d); improper part: reflection; pick by the sign of det
+    p, q = a + d, c - b
+    r, s = a - d, c + b
+    n1 = num.hypot(p, q)
+    n2 = num.hypot(r, s)
+    proper = det >= 0
+    cp, sp = p / num.guard(n1 == 0, 1.0, n1), q / num.guard(n1 == 0, 1.0, n1)
+    cr, sr = r / num.guard(n2 == 0, 1.0, n2), s / num.guard(n2 == 0, 1.0, n2)
+    return (num.where(proper, cp, cr), num.where(proper, -sp, sr), num.where(proper, sp, sr), num.where(proper, cp, -cr))
 
 
 def rotation_measures(a: Any) -> tuple[Any, Any]:

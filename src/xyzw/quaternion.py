@@ -136,7 +136,8 @@ class Quaternion(Frozen):
         if isinstance(other, Quaternion):
             return self * other.inverse()
         s = _checks.float_array(other, "scalar")
-        if np.any(_checks.to_numpy(s) == 0):
+        hs = _checks.host(s)
+        if hs is not None and np.any(hs == 0):
             raise DegenerateInputError("cannot divide a Quaternion by zero")
         return Quaternion._trusted(readonly(self.wxyz / s[..., None]))
 
@@ -156,7 +157,10 @@ class Quaternion(Frozen):
         return call(_q.norm, self.wxyz, out="scalar")
 
     def _nonzero(self, what: str) -> None:
-        z = np.all(_checks.to_numpy(self.wxyz) == 0, axis=-1)
+        h = _checks.host(self.wxyz)
+        if h is None:  # lazy: a zero quaternion comes out NaN (0/0)
+            return
+        z = np.all(h == 0, axis=-1)
         if np.any(z):
             raise DegenerateInputError(f"{what}: the quaternion is zero at batch index {format_indices(z)}")
 

@@ -16,7 +16,6 @@ import numpy as np
 
 from . import _checks, _lift, linalg
 from ._kernels import mat as _mat
-from ._kernels import num
 from ._kernels import quat as _q
 from ._value import Frozen, array_repr, call, readonly, wider
 from .errors import DegenerateInputError, FrameMismatchError, NotARotationError, ShapeError, format_indices
@@ -124,6 +123,14 @@ class Rotation(Frozen):
         a = _checks.float_array(m, "matrix", (3, 3), keep=False)
         if assume_valid:
             return cls._trusted(call(_q.from_matrix, a, matrix=(True,)))
+        if type(a).__module__.startswith("dask"):  # per chunk of whole matrices, checked when computed
+            blocks = a.rechunk({a.ndim - 2: -1, a.ndim - 1: -1})
+            return cls._trusted(
+                blocks.map_blocks(
+                    lambda b: np.asarray(cls.from_matrix(b, orthonormalize=orthonormalize, atol=atol).wxyz),
+                    drop_axis=a.ndim - 1, chunks=(*blocks.chunks[:-2], (4,)), dtype=a.dtype,
+                )
+            )  # fmt: skip
         if not isinstance(a, np.ndarray):
             return cls._trusted(_from_foreign_matrix(a, orthonormalize, atol))
         host = a.astype(np.float64, copy=False)
@@ -506,26 +513,9 @@ def _from_foreign_matrix(a: Any, orthonormalize: bool, atol: float | None) -> An
             "Pass orthonormalize=True to project onto the nearest rotation, or remove scale first "
             "(Transform.decompose)."
         )
-    steps = 12 if orthonormalize else 3
-    m = call(_polar, a, matrix=(True,), trailing=(3, 3), steps=steps, scaled=orthonormalize)
+    m = linalg.polar(a, steps=10 if orthonormalize else 3, scaled=orthonormalize)
     q = call(_q.from_matrix, m, matrix=(True,))
     return q if hb is not None else _checks.poison(q, bad, 1)
-
-
-def _polar(m: Any, steps: int, scaled: bool) -> Any:
-    """The orthogonal polar factor by Newton's iteration X ← (γX + X⁻ᵀ/γ)/2 (γ = 1 unscaled)."""
-    x = m
-    for _ in range(steps):
-        inv, _d = _mat.inverse(x, 3)
-        inv_t = _mat.transpose(inv, 3)
-        if scaled:
-            fx = num.sqrt(sum(c * c for c in x))
-            fi = num.sqrt(sum(c * c for c in inv))
-            g = num.sqrt(fi / fx)
-            x = tuple((g * a + b / g) * 0.5 for a, b in zip(x, inv_t, strict=True))
-        else:
-            x = tuple((a + b) * 0.5 for a, b in zip(x, inv_t, strict=True))
-    return x
 
 
 def _compose(a: Any, b: Any) -> Any:

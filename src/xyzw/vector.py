@@ -159,10 +159,9 @@ class Vector(_Triple):
         if isinstance(s, (_Triple, Homogeneous)):
             return NotImplemented
         a = _scalar(s)
-        if np.any(_checks.to_numpy(a) == 0):
-            raise DegenerateInputError(
-                f"cannot divide a {type(self).__name__} by zero (`scalar` is 0 at {format_indices(_checks.to_numpy(a) == 0)})"
-            )
+        ha = _checks.host(a)
+        if ha is not None and np.any(ha == 0):
+            raise DegenerateInputError(f"cannot divide a {type(self).__name__} by zero (`scalar` is 0 at {format_indices(ha == 0)})")
         return type(self)._trusted(readonly(self.array / a[..., None]), self.frame)
 
     def dot(self, other: Vector) -> Any:
@@ -311,8 +310,8 @@ class Homogeneous(Frozen):
 
     def to_point(self) -> Point:
         """The perspective divide (x/w, y/w, z/w); w = 0 raises :class:`PointAtInfinityError`."""
-        w = _checks.to_numpy(self.w)
-        if np.any(w == 0):
+        w = _checks.host(self.w)
+        if w is not None and np.any(w == 0):
             raise PointAtInfinityError(
                 f"cannot divide by w: `homogeneous` has w = 0 (a point at infinity) at batch index {format_indices(w == 0)}; use .xyz for its direction"
             )
@@ -320,8 +319,8 @@ class Homogeneous(Frozen):
 
     def to_vector(self) -> Vector:
         """The direction (x, y, z) of a w = 0 coordinate; w ≠ 0 raises."""
-        w = _checks.to_numpy(self.w)
-        if np.any(w != 0):
+        w = _checks.host(self.w)
+        if w is not None and np.any(w != 0):
             raise DegenerateInputError(f"`homogeneous` is not a direction: w ≠ 0 at batch index {format_indices(w != 0)}; use to_point()")
         return Vector._trusted(readonly(self.xyz))
 
@@ -353,6 +352,9 @@ def _require_nonzero(a: Any, name: str) -> None:
         if any(a.tolist()):
             return
         raise DegenerateInputError(f"`{name}` has zero length at batch index [()]; its direction is undefined")
-    zero = np.all(_checks.to_numpy(a) == 0, axis=-1)
+    h = _checks.host(a)
+    if h is None:  # lazy: a zero vector comes out NaN (0/0)
+        return
+    zero = np.all(h == 0, axis=-1)
     if np.any(zero):
         raise DegenerateInputError(f"`{name}` has zero length at batch index {format_indices(zero)}; its direction is undefined")

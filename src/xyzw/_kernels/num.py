@@ -153,6 +153,53 @@ def _as_arrays(ns: Any, *xs: Any) -> list[Any]:
     return out
 
 
+def _differentiable(*xs: Any) -> Any:
+    """The array-API namespace of ``xs`` when it may carry gradients (PyTorch, JAX, ...), else None.
+
+    Python floats, NumPy, the tracer of the fused loops and sympy have no
+    gradients: they skip the safe-branch rewrites below and run the plain formula.
+    """
+    ns = namespace(*xs)
+    if ns is None or ns is np or ns is _sympy_ns or getattr(ns, "raw", False):
+        return None
+    return ns
+
+
+def sqrt0(s: Any) -> Any:
+    """√s for s ≥ 0 whose derivative at s = 0 is taken as 0 (not ∞).
+
+    For norms of quantities that may be exactly zero (a rotation vector at the
+    identity): the value is the same; under autodiff the zero element's
+    gradient is finite (the double-``where`` pattern: the square root never sees 0).
+    """
+    if type(s) is float:
+        return math.sqrt(s)
+    if _differentiable(s) is None:
+        return sqrt(s)
+    zero = s == 0
+    return where(zero, 0.0, sqrt(where(zero, 1.0, s)))
+
+
+def atan2_0(y: Any, x: Any) -> Any:
+    """atan2(y, x) whose derivative at the origin is finite (the value there is unchanged: ±0 or ±π)."""
+    if (type(y) is float or type(y) is int) and (type(x) is float or type(x) is int):
+        return math.atan2(y, x)
+    if _differentiable(y, x) is None:
+        return atan2(y, x)
+    origin = (y == 0) & (x == 0)
+    return atan2(y, where(origin, copysign(1.0, x), x))
+
+
+def hypot0(a: Any, b: Any) -> Any:
+    """hypot(a, b) whose derivative at a = b = 0 is taken as 0."""
+    if (type(a) is float or type(a) is int) and (type(b) is float or type(b) is int):
+        return math.hypot(a, b)
+    if _differentiable(a, b) is None:
+        return hypot(a, b)
+    origin = (a == 0) & (b == 0)
+    return where(origin, 0.0, hypot(where(origin, 1.0, a), b))
+
+
 atan2 = _binary("atan2", math.atan2)
 hypot = _binary("hypot", math.hypot)
 copysign = _binary("copysign", math.copysign)

@@ -60,7 +60,7 @@ def norm(q: Q) -> Any:
     """‖q‖ = √(w² + x² + y² + z²), pre-scaled only when the squares would under- or overflow."""
     k = num.safe_scale(_sum_squares(q), *q)
     w, x, y, z = q[0] * k, q[1] * k, q[2] * k, q[3] * k
-    return num.sqrt(w * w + x * x + y * y + z * z) / k
+    return num.sqrt0(w * w + x * x + y * y + z * z) / k
 
 
 def normalize(q: Q) -> Q:
@@ -136,7 +136,7 @@ def vector_norm(q: Q) -> Any:
 
 def angle(q: Q) -> Any:
     """The rotation angle in [0, π]: 2 atan2(‖v‖, |w|) (never acos of a rounded w)."""
-    return 2 * num.atan2(vector_norm(q), num.abs(q[0]))
+    return 2 * num.atan2_0(vector_norm(q), num.abs(q[0]))
 
 
 def canonical(q: Q) -> Q:
@@ -158,7 +158,7 @@ def to_axis_angle(q: Q) -> tuple[V, Any]:
     """(n̂, θ) with θ in [0, π]; the identity gives the axis (1, 0, 0)."""
     c = canonical(q)
     n = vector_norm(c)
-    theta = 2 * num.atan2(n, c[0])
+    theta = 2 * num.atan2_0(n, c[0])
     zero = n == 0
     n_safe = num.guard(zero, 1.0, n)
     axis = (num.guard(zero, 1.0, c[1] / n_safe), c[2] / n_safe, c[3] / n_safe)
@@ -179,8 +179,10 @@ def to_rotvec(q: Q) -> V:
     """The logarithm map θ n̂ with θ in [0, π] (from the canonical quaternion)."""
     c = canonical(q)
     n = vector_norm(c)
-    theta = 2 * num.atan2(n, c[0])
-    k = theta / num.guard(n == 0, 1.0, n)
+    theta = 2 * num.atan2_0(n, c[0])
+    zero = n == 0
+    # θ/‖v‖ → 2/w as v → 0: the limit keeps the derivative at the identity exact (2/w, not 0)
+    k = num.guard(zero, 2.0 / num.guard(zero, c[0], 1.0), theta / num.guard(zero, 1.0, n))
     return (c[1] * k, c[2] * k, c[3] * k)
 
 
@@ -198,8 +200,10 @@ def log(q: Q) -> Q:
     n = vector_norm(q)
     r = norm(q)
     zero = n == 0
-    a = num.atan2(n, q[0])
-    k = a / num.guard(zero, 1.0, n)
+    a = num.atan2_0(n, q[0])
+    # atan2(‖v‖, w)/‖v‖ → 1/w as v → 0 (w > 0): the limit keeps the derivative exact at real q
+    pos = zero & (q[0] > 0)
+    k = num.guard(pos, 1.0 / num.guard(pos, q[0], 1.0), a / num.guard(zero, 1.0, n))
     neg_real = num.where(zero, num.where(q[0] < 0, num.pi, 0.0), 0.0)
     return (num.log(r), q[1] * k + neg_real, q[2] * k, q[3] * k)
 
@@ -235,10 +239,11 @@ def slerp(q0: Q, q1: Q, t: Any) -> Q:
     """
     d = mul(shortest(q0, q1), conj(q0))  # w(d) = q0·q1' ≥ 0: the short way round
     n = vector_norm(d)
-    half = num.atan2(n, d[0])  # half the angle from q0 to q1
+    half = num.atan2_0(n, d[0])  # half the angle from q0 to q1
     zero = n == 0
-    # (q1 q0⁻¹)^t = [cos(t·half), sin(t·half) v/‖v‖]; for v = 0 the whole turn is the identity
-    k = num.guard(zero, 0.0, num.sin(t * half) / num.guard(zero, 1.0, n))
+    # (q1 q0⁻¹)^t = [cos(t·half), sin(t·half) v/‖v‖]; for v = 0 the whole turn is the identity, and
+    # sin(t·half)/‖v‖ → t/w: that limit keeps the derivative exact at q0 = q1
+    k = num.guard(zero, t / num.guard(zero, num.where(d[0] > 0, d[0], 1.0), 1.0), num.sin(t * half) / num.guard(zero, 1.0, n))
     step = (num.cos(t * half), d[1] * k, d[2] * k, d[3] * k)
     return normalize(mul(step, q0))
 
@@ -283,9 +288,9 @@ def to_euler(q: Q, axes: tuple[int, int, int], intrinsic: bool, lock_tol: Any) -
         a, b, c, d = w, v[i], v[j], v[k] * sign
     else:
         a, b, c, d = w - v[j], v[i] + v[k] * sign, v[j] + w, v[k] * sign - v[i]
-    half_sum = num.atan2(b, a)
-    half_diff = num.atan2(d, c)
-    mid = 2 * num.atan2(num.hypot(c, d), num.hypot(a, b))
+    half_sum = num.atan2_0(b, a)
+    half_diff = num.atan2_0(d, c)
+    mid = 2 * num.atan2_0(num.hypot0(c, d), num.hypot0(a, b))
     near0 = num.abs(mid) <= lock_tol
     nearpi = num.abs(mid - num.pi) <= lock_tol
     locked = near0 | nearpi

@@ -39,7 +39,7 @@ def norm(a: V) -> Any:
     """‖a‖ = √(x² + y² + z²); tiny and huge vectors are pre-scaled, so they keep full precision."""
     k = num.safe_scale(a[0] * a[0] + a[1] * a[1] + a[2] * a[2], *a)
     x, y, z = a[0] * k, a[1] * k, a[2] * k
-    return num.sqrt(x * x + y * y + z * z) / k
+    return num.sqrt0(x * x + y * y + z * z) / k
 
 
 def normalize(a: V) -> V:
@@ -54,7 +54,7 @@ def angle(a: V, b: V) -> Any:
     """The angle between a and b in [0, π]: atan2(‖a×b‖, a·b), accurate near 0 and π."""
     an = normalize(a)
     bn = normalize(b)
-    return num.atan2(norm(cross(an, bn)), dot(an, bn))
+    return num.atan2_0(norm(cross(an, bn)), dot(an, bn))
 
 
 def project_onto(a: V, b: V) -> V:

@@ -69,7 +69,8 @@ def call(kernel: Any, arrays: tuple[Any, ...], out: str, trailing: tuple[int, ..
     def block(*blocks: Any) -> Any:
         ins = [s[1] if s[0] == "const" else blocks[s[1]] for s in slots]
         extra = {k: blocks[i] for k, i in dyn_slots.items()}
-        res = value_call(kernel, *ins, out=out, trailing=trailing, matrix=matrix, **static, **extra)
+        with np.errstate(all="ignore"):  # lazy rule: invalid elements come out NaN, silently
+            res = value_call(kernel, *ins, out=out, trailing=trailing, matrix=matrix, **static, **extra)
         return np.asarray(res, dtype=dtype)
 
     return da.blockwise(

@@ -79,6 +79,8 @@ def build_parser() -> argparse.ArgumentParser:
     t.add_argument("--in-place", action="store_true", help="allow OUTPUT to be INPUT")
     t.add_argument("--chunk", type=int, default=1_000_000, help="rows per chunk when streaming")
     t.add_argument("--progress", action=argparse.BooleanOptionalAction, default=None)
+    t.add_argument("--dask", action="store_true", help="run the chunks as Dask tasks (.npy in and out; needs xyzw[dask])")
+    t.add_argument("--scheduler", metavar="ADDRESS", help="a dask.distributed scheduler, e.g. tcp://host:8786 (implies --dask)")
 
     r = sub.add_parser("render", help="render a mesh file (or cube, sphere, torus, aeroplane) to PNG or SVG")
     r.add_argument("mesh")
@@ -292,6 +294,17 @@ def _transform(args: argparse.Namespace) -> None:
             n = T.apply_normals(normals)  # the inverse-transpose keeps them perpendicular to the surface
             mesh.vertex_normals = n / np.maximum(np.linalg.norm(n, axis=1, keepdims=True), 1e-300)
         io.write_mesh(mesh, dst)
+        return
+
+    if args.dask or args.scheduler:
+        if s_suffix != ".npy" or d_suffix != ".npy":
+            raise CliError("--dask reads and writes .npy point files; convert text files with a plain `xyzw transform` first")
+        from . import chunked
+
+        try:
+            chunked.transform_npy(src, dst, T, chunk=args.chunk, scheduler=args.scheduler)
+        except OSError as exc:  # an unreachable scheduler
+            raise CliError(f"cannot reach the Dask scheduler {args.scheduler!r}: {exc}") from None
         return
 
     def apply(rows: Any) -> Any:

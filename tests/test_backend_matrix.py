@@ -173,15 +173,32 @@ def test_every_public_value_agrees_with_numpy(backend, name):
 
 
 @pytest.mark.parametrize("name", sorted(VALUES))
-def test_float32_stays_float32(name):
-    b = _torch()
+def test_float32_stays_float32(backend, name):
     ref = np.asarray(VALUES[name](lambda a: np.asarray(a, dtype=np.float64)))
-    got = VALUES[name](lambda a: b["to"](a, np.float32))
+    got = VALUES[name](lambda a: backend["to"](a, np.float32))
+    host = backend["back"](got)
     if ref.dtype == bool:
-        assert str(got.dtype) == "torch.bool"
+        assert host.dtype == bool
         return
-    assert str(got.dtype) == "torch.float32", name
-    np.testing.assert_allclose(b["back"](got), ref, rtol=2e-5, atol=2e-5)
+    assert host.dtype == np.float32, f"{name}: {got.dtype}"
+    np.testing.assert_allclose(host, ref, rtol=2e-5, atol=2e-5)
+
+
+def test_frame_graph_and_frustum_take_torch_values():
+    torch = pytest.importorskip("torch")
+    g = xw.FrameGraph(root="world")
+    g.add("car", parent="world", T_parent_child=xw.Transform.from_translation(torch.asarray(_p[0])))
+    g.add("wheel", parent="car", T_parent_child=xw.Transform.from_rotation(R.from_quat_wxyz(torch.asarray(_q[0]))))
+    ref = xw.FrameGraph(root="world")
+    ref.add("car", parent="world", T_parent_child=xw.Transform.from_translation(_p[0]))
+    ref.add("wheel", parent="car", T_parent_child=xw.Transform.from_rotation(R.from_quat_wxyz(_q[0])))
+    got = g.apply_points(torch.asarray(_v), "wheel", "world")
+    assert isinstance(got, torch.Tensor)
+    np.testing.assert_allclose(got.numpy(), ref.apply_points(_v, "wheel", "world"), atol=1e-14)
+    assert g.transform("world", "wheel").kind is xw.TransformKind.RIGID
+    cam = _cam(torch.asarray)
+    inside = _PROJ.frustum_planes(cam).contains(torch.asarray(_p - np.array([0.0, 0.0, 5.0])))
+    assert np.array_equal(inside, _PROJ.frustum_planes(_cam(np.asarray)).contains(_p - np.array([0.0, 0.0, 5.0])))
 
 
 def test_torch_results_stay_on_the_input_device():
@@ -297,3 +314,14 @@ def test_torch_compile_does_not_break_the_public_functions():
     args = (torch.asarray(_v), torch.asarray(_p), torch.asarray(_A))
     compiled = torch.compile(f)
     np.testing.assert_allclose(compiled(*args).numpy(), f(*args).numpy(), atol=1e-12)
+
+
+@pytest.mark.parametrize("scale", [1e-30, 1e-20, 1.0, 1e20, 1e30])
+def test_float32_arrays_of_other_libraries_normalise_at_any_scale(scale):
+    torch = pytest.importorskip("torch")
+    q = torch.asarray((_q * scale).astype(np.float32))
+    got = R.from_quat_wxyz(q).wxyz
+    assert got.dtype == torch.float32 and bool(torch.isfinite(got).all())
+    np.testing.assert_allclose(got.numpy(), _q, atol=3e-7)
+    v = xw.Vector(torch.asarray((_v * scale).astype(np.float32)))
+    np.testing.assert_allclose(v.normalized().array.numpy(), _v / np.linalg.norm(_v, axis=-1, keepdims=True), atol=3e-7)

@@ -28,7 +28,7 @@ def _tails(arrays: tuple[Any, ...], matrix: tuple[bool, ...] | None) -> list[int
 
 
 def call(kernel: Any, arrays: tuple[Any, ...], out: str, trailing: tuple[int, ...] | None,
-         matrix: tuple[bool, ...] | None, params: dict[str, Any]) -> Any:  # fmt: skip
+         matrix: tuple[bool, ...] | None, params: dict[str, Any], dtype: Any) -> Any:  # fmt: skip
     """``kernel`` over Dask (and NumPy) inputs as one ``blockwise`` task per chunk."""
     import dask.array as da  # type: ignore[import-untyped]
 
@@ -64,7 +64,7 @@ def call(kernel: Any, arrays: tuple[Any, ...], out: str, trailing: tuple[int, ..
         args += [x, batch_ind]
         dyn_slots[k] = len(args) // 2 - 1
     out_ind = (*batch_ind, *(f"o{k}" for k in range(len(out_tail))))
-    dtype = np.dtype(bool) if out == "bool" else np.result_type(*(a.dtype for a in arrays))
+    dtype = np.dtype(bool) if out == "bool" else np.dtype(dtype)
 
     def block(*blocks: Any) -> Any:
         ins = [s[1] if s[0] == "const" else blocks[s[1]] for s in slots]

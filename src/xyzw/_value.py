@@ -85,7 +85,7 @@ def call(kernel: Any, *arrays: Any, out: str = "vec", trailing: tuple[int, ...] 
             from . import _dask
 
             if _dask.any_dask(arrays, params):
-                return _dask.call(kernel, arrays, out, trailing, matrix, params)
+                return _dask.call(kernel, arrays, out, trailing, matrix, params, like.dtype)
             break
     if matrix is None:
         comps = [_lift.split(a) for a in arrays]

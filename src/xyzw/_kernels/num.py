@@ -269,8 +269,11 @@ def safe_scale(sum_squares: Any, *xs: Any) -> Any:
         return 1.0 / max(scale_of(*xs), 1e-300)
     if is_symbolic(sum_squares, *xs):
         return 1
-    ok = (sum_squares > _SAFE_LO) & (sum_squares < _SAFE_HI)
-    return where(ok, 1.0, 1.0 / maximum(scale_of(*xs), 1e-300))
+    lo, hi, floor = _SAFE_LO, _SAFE_HI, 1e-300
+    if "float32" in str(getattr(sum_squares, "dtype", "")):  # float32 arrays of other libraries compute in float32
+        lo, hi, floor = 1e-35, 1e35, 1e-37
+    ok = (sum_squares > lo) & (sum_squares < hi)
+    return where(ok, 1.0, 1.0 / maximum(scale_of(*xs), floor))
 
 
 def clip(x: Any, lo: float, hi: float) -> Any:

@@ -73,6 +73,7 @@ KERNELS = {
     "quat.mul": (quat.mul, [("q",), ("q",)]),
     "quat.normalize": (quat.normalize, [(4,)]),
     "quat.inverse": (quat.inverse, [(4,)]),
+    "quat.renormalize": (quat.renormalize, [("q",)]),
     "quat.rotate": (quat.rotate, [("q",), (3,)]),
     "quat.sandwich": (quat.sandwich, [(4,), (3,)]),
     "quat.to_matrix": (quat.to_matrix, [("q",)]),

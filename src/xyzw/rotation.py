@@ -520,7 +520,7 @@ def _from_foreign_matrix(a: Any, orthonormalize: bool, atol: float | None) -> An
 
 def _compose(a: Any, b: Any) -> Any:
     """The Hamilton product, renormalised so that long chains of products do not drift."""
-    return _q.normalize(_q.mul(a, b))
+    return _q.renormalize(_q.mul(a, b))
 
 
 def _normalize_xyzw(q: Any) -> Any:

@@ -71,6 +71,19 @@ def normalize(q: Q) -> Q:
     return (w / n, x / n, y / n, z / n)
 
 
+def renormalize(q: Q) -> Q:
+    """q · (3 − ‖q‖²)/2 for a q that is unit to rounding (a product of unit quaternions).
+
+    One Newton step towards unit length: with ‖q‖² = 1 + δ the result's norm is
+    1 − 3δ²/4 + O(δ³), unit to rounding for |δ| ≲ 1e-8, with no square root and
+    no division (so four times cheaper than :func:`normalize` in a compiled loop).
+    Only for near-unit input: tiny, huge or zero quaternions need :func:`normalize`.
+    """
+    w, x, y, z = q
+    k = 1.5 - 0.5 * (w * w + x * x + y * y + z * z)
+    return (w * k, x * k, y * k, z * k)
+
+
 def inverse(q: Q) -> Q:
     """q⁻¹ = q* / ‖q‖² (the course's q*/‖q‖ is a slip: the norm is squared)."""
     k = num.safe_scale(_sum_squares(q), *q)
@@ -238,14 +251,15 @@ def slerp(q0: Q, q1: Q, t: Any) -> Q:
     The course writes (q0 q1⁻¹)^t q0, a slip: that runs away from q1.
     """
     d = mul(shortest(q0, q1), conj(q0))  # w(d) = q0·q1' ≥ 0: the short way round
-    n = vector_norm(d)
+    # d is unit, so its vector part needs no pre-scaling (below 1e-154 it counts as zero: q0 = q1 to 1e-154 rad)
+    n = num.sqrt0(d[1] * d[1] + d[2] * d[2] + d[3] * d[3])
     half = num.atan2_0(n, d[0])  # half the angle from q0 to q1
     zero = n == 0
     # (q1 q0⁻¹)^t = [cos(t·half), sin(t·half) v/‖v‖]; for v = 0 the whole turn is the identity, and
     # sin(t·half)/‖v‖ → t/w: that limit keeps the derivative exact at q0 = q1
     k = num.guard(zero, t / num.guard(zero, num.where(d[0] > 0, d[0], 1.0), 1.0), num.sin(t * half) / num.guard(zero, 1.0, n))
     step = (num.cos(t * half), d[1] * k, d[2] * k, d[3] * k)
-    return normalize(mul(step, q0))
+    return renormalize(mul(step, q0))  # step and q0 are unit to rounding
 
 
 def nlerp(q0: Q, q1: Q, t: Any) -> Q:

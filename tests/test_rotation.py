@@ -141,3 +141,14 @@ def test_from_matrix_assume_valid_skips_checks_but_agrees_on_rotations():
     with pytest.raises(xw.NotARotationError):
         xw.Rotation.from_matrix(2 * r.as_matrix())
     assert xw.Rotation.from_matrix(2 * r.as_matrix(), assume_valid=True).shape == (50,)  # no check: garbage in, no error
+
+
+def test_long_chains_of_products_stay_unit(dtype):
+    # each product rounds; the renormalisation keeps ‖q‖ = 1 to 8·eps however long the chain
+    r = xw.Rotation.random(500, rng=3, dtype=dtype)
+    acc = xw.Rotation.identity(500, dtype=dtype)
+    eps = np.finfo(dtype).eps
+    for _ in range(3000):
+        acc = acc @ r
+    norms = np.linalg.norm(acc.wxyz.astype(np.float64), axis=-1)
+    assert np.max(np.abs(norms - 1)) <= 8 * eps

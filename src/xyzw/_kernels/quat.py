@@ -77,10 +77,13 @@ def renormalize(q: Q) -> Q:
     One Newton step towards unit length: with ‖q‖² = 1 + δ the result's norm is
     1 − 3δ²/4 + O(δ³), unit to rounding for |δ| ≲ 1e-8, with no square root and
     no division (so four times cheaper than :func:`normalize` in a compiled loop).
+    A q already unit to 4 eps (|δ| ≤ 2e-15) is returned as it is.
     Only for near-unit input: tiny, huge or zero quaternions need :func:`normalize`.
     """
     w, x, y, z = q
-    k = 1.5 - 0.5 * (w * w + x * x + y * y + z * z)
+    s = w * w + x * x + y * y + z * z
+    # unit to 4 eps already (inside the 8 eps of the invariant): left as computed, a rescaling would only add a rounding
+    k = num.guard(num.abs(s - 1.0) <= 2e-15, 1.0, 1.5 - 0.5 * s)
     return (w * k, x * k, y * k, z * k)
 
 

@@ -325,3 +325,18 @@ def test_float32_arrays_of_other_libraries_normalise_at_any_scale(scale):
     np.testing.assert_allclose(got.numpy(), _q, atol=3e-7)
     v = xw.Vector(torch.asarray((_v * scale).astype(np.float32)))
     np.testing.assert_allclose(v.normalized().array.numpy(), _v / np.linalg.norm(_v, axis=-1, keepdims=True), atol=3e-7)
+
+
+def test_values_built_from_numpy_pass_through_jit_when_jax_came_first():
+    pytest.importorskip("jax")
+    import subprocess
+    import sys
+
+    code = (
+        "import jax, numpy as np, xyzw as xw\n"
+        "out = jax.jit(lambda r: r.inverse())(xw.Rotation.about_z(0.3))\n"
+        "assert isinstance(out, xw.Rotation)\n"
+        "np.testing.assert_allclose(np.asarray(out.wxyz), xw.Rotation.about_z(-0.3).wxyz, atol=1e-7)\n"
+    )
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, r.stderr

@@ -30,6 +30,11 @@ from .vector import Homogeneous, Normal, Point, Vector
 
 __version__ = "0.1.0"
 
+if "jax" in __import__("sys").modules:  # values as pytrees from the start (otherwise on the first JAX array)
+    from ._pytree import register_jax as _register_jax
+
+    _register_jax()
+
 __all__ = [
     "Camera",
     "Decomposition",

@@ -71,6 +71,16 @@ CASES = {
         [0.0, 0.0, 0.0],
         True,
     ),
+    "project, in the field of view": (
+        lambda c, x: xw.project(
+            c([[0.1, 0.2, -3.0], [-0.4, 0.3, -7.0]]),
+            xw.Camera.look_at(c([0.0, 0.0, 0.0]), c([0.0, 0.0, -5.0]), c([0.0, 1.0, 0.0]), forward="-z"),
+            xw.Projection.perspective(x, 1.5, 0.1, 100.0, forward="-z", depth_range=(0, 1)),
+            xw.Viewport(64, 48),
+        )[0],
+        1.0,
+        True,
+    ),
     "project": (
         lambda c, x: xw.project(
             x,

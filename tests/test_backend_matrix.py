@@ -5,6 +5,8 @@ reference. The kernels come from the registry of ``test_backends``, so a new
 kernel joins this matrix as soon as it has a row there.
 """
 
+import math
+
 import numpy as np
 import pytest
 
@@ -159,6 +161,19 @@ VALUES = {
     "project": lambda c: xw.project(c(_p + np.array([0.0, 0.0, -5.0])), _cam(c), _PROJ, xw.Viewport(640, 480))[0],
     "project.depth": lambda c: xw.project(c(_p + np.array([0.0, 0.0, -5.0])), _cam(c), _PROJ, xw.Viewport(640, 480))[1],
     "unproject": lambda c: xw.unproject(c(_p[:, :2] * 100 + 300), c(_t), _cam(c), _PROJ, xw.Viewport(640, 480)),
+    "Projection.perspective": lambda c: xw.Projection.perspective(c(0.9), c(1.5), 0.1, 100.0, forward="+z", depth_range=(0, 1)).matrix,
+    "Projection.perspective.infinite": lambda c: (
+        xw.Projection.perspective(c(0.9), 1.5, c(0.1), math.inf, forward="-z", depth_range=(1, 0)).matrix
+    ),
+    "Projection.orthographic": lambda c: (
+        xw.Projection.orthographic(c(-2.0), 2.0, c(-1.0), 1.0, 0.5, c(50.0), forward="-z", depth_range=(-1, 1)).matrix
+    ),
+    "project.with_projection_from_tensors": lambda c: xw.project(
+        c(_p - np.array([0.0, 0.0, 5.0])),
+        _cam(c),
+        xw.Projection.perspective(c(0.9), 1.5, 0.1, 100.0, forward="-z", depth_range=(-1, 1)),
+        xw.Viewport(64, 48),
+    )[0],
     "Camera.ray": lambda c: _cam(c).ray(c(_p[:, :2] * 100 + 300), _PROJ, xw.Viewport(640, 480))[1],
 }
 

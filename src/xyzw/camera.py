@@ -26,13 +26,14 @@ from typing import Any
 
 import numpy as np
 
-from . import _checks, linalg
+from . import _checks, _lift, linalg
 from ._kernels import camera as _cam
 from ._kernels import mat as _mat
+from ._kernels import num
 from ._kernels import projection as _proj
 from ._kernels import vec as _vec
 from ._value import Frozen, call, readonly
-from .errors import DegenerateInputError, XyzwError, format_indices
+from .errors import DegenerateInputError, ShapeError, XyzwError, format_indices
 from .transform import Transform, TransformKind
 from .vector import Point, Vector
 
@@ -207,12 +208,25 @@ class Projection(Frozen):
     kind: str
 
     @classmethod
-    def _make(cls, m: Any, forward: str, depth_range: tuple[float, float], near: float, far: float, kind: str) -> Projection:
+    def _make(cls, m: Any, forward: str, depth_range: tuple[float, float], near: Any, far: Any, kind: str, like: Any = None) -> Projection:
+        # NumPy float64 unless a parameter came as another library's array (then its namespace, dtype and graph)
+        matrix = np.array(m, dtype=float).reshape(4, 4) if like is None else _lift.join(m, like, (4, 4))
         obj = object.__new__(cls)
-        obj._init(
-            matrix=readonly(np.array(m, dtype=float).reshape(4, 4)), forward=forward, depth_range=depth_range, near=near, far=far, kind=kind
-        )
+        obj._init(matrix=readonly(matrix), forward=forward, depth_range=depth_range, near=near, far=far, kind=kind)
         return obj
+
+    @staticmethod
+    def _arg(value: Any) -> Any:
+        """A parameter for the kernel: another library's 0-d array as it is (for gradients), else a float."""
+        if _checks._is_foreign_array(value):
+            return (
+                value if value.dtype in (np.float32, np.float64) or "float" in str(value.dtype) else _checks.float_array(value, "parameter")
+            )
+        return float(value)
+
+    @staticmethod
+    def _like(*values: Any) -> Any:
+        return next((v for v in values if _checks._is_foreign_array(v)), None)
 
     @staticmethod
     def _depth(depth_range: Any) -> tuple[float, float]:
@@ -225,7 +239,16 @@ class Projection(Frozen):
         return d0, d1
 
     @staticmethod
-    def _finite(name: str, value: Any, *, allow_inf: bool = False) -> float:
+    def _finite(name: str, value: Any, *, allow_inf: bool = False) -> Any:
+        """The parameter as a float, checked; ``None`` for a traced (lazy) one, which cannot be checked."""
+        if _checks._is_foreign_array(value):
+            a = _checks.float_array(value, name, finite=False)
+            if a.ndim != 0:
+                raise ShapeError(f"`{name}` must be a single number, got shape {tuple(a.shape)}")
+            h = _checks.host(a)
+            if h is None:
+                return None
+            value = h
         try:
             v = float(value)
         except (TypeError, ValueError):
@@ -243,13 +266,14 @@ class Projection(Frozen):
         """
         fov = cls._finite("fov_y", fov_y)
         a = cls._finite("aspect", aspect)
-        if not 0 < fov < math.pi:
+        if fov is not None and not 0 < fov < math.pi:
             raise ValueError(f"perspective: `fov_y` must be in (0, π) radians, got {fov}")
-        if a <= 0:
+        if a is not None and a <= 0:
             raise ValueError(f"perspective: `aspect` must be > 0, got {a}")
-        n = cls._finite("near", near)
-        top = n * math.tan(fov / 2)
-        return cls.frustum(-top * a, top * a, -top, top, n, far, forward=forward, depth_range=depth_range)
+        cls._finite("near", near)
+        fk, ak, nk = (cls._arg(v) for v in (fov_y, aspect, near))
+        top = nk * num.tan(fk / 2)
+        return cls.frustum(-top * ak, top * ak, -top, top, nk, far, forward=forward, depth_range=depth_range)
 
     @classmethod
     def frustum(cls, left: Any, right: Any, bottom: Any, top: Any, near: Any, far: Any, *, forward: str, depth_range: Any) -> Projection:
@@ -259,16 +283,20 @@ class Projection(Frozen):
         l, r, b, t = (cls._finite(k, v) for k, v in (("left", left), ("right", right), ("bottom", bottom), ("top", top)))
         n = cls._finite("near", near)
         f = cls._finite("far", far, allow_inf=True)
-        if n <= 0:
+        if n is not None and n <= 0:
             raise ValueError(f"perspective: `near` must be > 0, got {n}")
-        if f <= 0:
+        if f is not None and f <= 0:
             raise ValueError(f"perspective: `far` must be > 0, got {f}")
-        if f == n:
+        if f is not None and f == n:
             raise ValueError(f"perspective: `near` and `far` must differ, got {n} and {f}")
-        if r == l or t == b:
+        if None not in (l, r, b, t) and (r == l or t == b):
             raise ValueError(f"frustum: `left` ≠ `right` and `bottom` ≠ `top` required, got {l}, {r}, {b}, {t}")
-        m = _proj.frustum(l, r, b, t, n, f, s, d0, d1, math.isinf(f))
-        return cls._make(m, forward, (d0, d1), n, f, "perspective")
+        lk, rk, bk, tk, nk, fk = (cls._arg(v) for v in (left, right, bottom, top, near, far))
+        args = (lk, rk, bk, tk, nk, fk)
+        infinite = f is not None and math.isinf(f)  # far = inf must be a number, not a traced array
+        m = _proj.frustum(lk, rk, bk, tk, nk, fk, s, d0, d1, infinite)
+        like = cls._like(left, right, bottom, top, near, far)
+        return cls._make(m, forward, (d0, d1), n if n is not None else args[4], f if f is not None else args[5], "perspective", like)
 
     @classmethod
     def orthographic(
@@ -280,18 +308,22 @@ class Projection(Frozen):
         l, r, b, t, n, f = (
             cls._finite(k, v) for k, v in (("left", left), ("right", right), ("bottom", bottom), ("top", top), ("near", near), ("far", far))
         )
-        if r == l or t == b or f == n:
+        if None not in (l, r, b, t, n, f) and (r == l or t == b or f == n):
             raise ValueError(f"orthographic: the box must have non-zero size, got l={l}, r={r}, b={b}, t={t}, n={n}, f={f}")
-        return cls._make(_proj.orthographic(l, r, b, t, n, f, s, d0, d1), forward, (d0, d1), n, f, "orthographic")
+        lk, rk, bk, tk, nk, fk = (cls._arg(v) for v in (left, right, bottom, top, near, far))
+        args = (lk, rk, bk, tk, nk, fk)
+        like = cls._like(left, right, bottom, top, near, far)
+        m = _proj.orthographic(lk, rk, bk, tk, nk, fk, s, d0, d1)
+        return cls._make(m, forward, (d0, d1), n if n is not None else args[4], f if f is not None else args[5], "orthographic", like)
 
     def __repr__(self) -> str:
         return f"Projection.{self.kind}(near={self.near}, far={self.far}, forward={self.forward!r}, depth_range={self.depth_range})"
 
     def frustum_planes(self, camera: Camera | None = None) -> Frustum:
         """The view frustum (in world space when ``camera`` is given, else in view space)."""
-        m = np.asarray(self.matrix)
+        m = _checks.to_numpy(self.matrix)
         if camera is not None:
-            m = m @ np.asarray(camera.view.matrix)
+            m = m @ _checks.to_numpy(camera.view.matrix)
         return Frustum(m, self.depth_range)
 
 
@@ -382,7 +414,9 @@ def project(points_world: Any, camera: Camera, projection: Projection, viewport:
 
 def _clip_matrix(camera: Camera, projection: Projection, like: Any) -> Any:
     """P · V in the namespace of ``like`` (the projection's matrix is NumPy float64)."""
-    pm = projection.matrix if isinstance(like, np.ndarray) else _checks.from_host(projection.matrix, like)
+    pm = projection.matrix
+    if isinstance(pm, np.ndarray) and not isinstance(like, np.ndarray):
+        pm = _checks.from_host(pm, like)
     return call(_mat4_product, pm, camera.view.matrix, matrix=(True, True), trailing=(4, 4))
 
 

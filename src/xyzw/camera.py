@@ -219,9 +219,7 @@ class Projection(Frozen):
     def _arg(value: Any) -> Any:
         """A parameter for the kernel: another library's 0-d array as it is (for gradients), else a float."""
         if _checks._is_foreign_array(value):
-            return (
-                value if value.dtype in (np.float32, np.float64) or "float" in str(value.dtype) else _checks.float_array(value, "parameter")
-            )
+            return _checks.float_array(value, "parameter", finite=False)
         return float(value)
 
     @staticmethod

@@ -26,7 +26,10 @@ import numpy as np
 from ._trace import Tracer, literal, trace
 
 _state = {"enabled": os.environ.get("XYZW_FUSED", "1") != "0", "min": int(os.environ.get("XYZW_FUSED_MIN", "20000"))}
-_PARALLEL_MIN = int(os.environ.get("XYZW_FUSED_PARALLEL_MIN", "4000000"))  # two cores gain little below this
+# every core from this size on (measured on two cores: twice as fast from 20,000 elements); only from the
+# main thread, so that Dask's and the user's own worker threads neither oversubscribe the cores nor nest
+# numba's thread pool (its fallback "workqueue" layer is not thread-safe)
+_PARALLEL_MIN = int(os.environ.get("XYZW_FUSED_PARALLEL_MIN", "50000"))
 _programs: dict[Any, Any] = {}
 _unfusable: set[Any] = set()
 _loops: dict[str, Any] = {}
@@ -195,7 +198,8 @@ def run(kernel: Any, arrays: tuple[Any, ...], params: dict[str, Any], matrix: tu
     try:
         mod, width, scalar_out = compiled(kernel, tuple(widths), tuple(bare), static, tuple(dyn), tuple(strides))
         out = np.empty((n, width))
-        loop = mod.parallel if n >= _PARALLEL_MIN else mod.serial
+        parallel = n >= _PARALLEL_MIN and threading.current_thread() is threading.main_thread()
+        loop = mod.parallel if parallel else mod.serial
         loop(*flat, out)
     except MemoryError:
         raise

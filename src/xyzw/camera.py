@@ -218,13 +218,13 @@ class Projection(Frozen):
     @staticmethod
     def _arg(value: Any) -> Any:
         """A parameter for the kernel: another library's 0-d array as it is (for gradients), else a float."""
-        if _checks._is_foreign_array(value):
-            return _checks.float_array(value, "parameter", finite=False)
-        return float(value)
+        if type(value) is float or type(value) is int or not _checks._is_foreign_array(value):
+            return float(value)
+        return _checks.float_array(value, "parameter", finite=False)
 
     @staticmethod
     def _like(*values: Any) -> Any:
-        return next((v for v in values if _checks._is_foreign_array(v)), None)
+        return next((v for v in values if type(v) is not float and type(v) is not int and _checks._is_foreign_array(v)), None)
 
     @staticmethod
     def _depth(depth_range: Any) -> tuple[float, float]:
@@ -239,7 +239,7 @@ class Projection(Frozen):
     @staticmethod
     def _finite(name: str, value: Any, *, allow_inf: bool = False) -> Any:
         """The parameter as a float, checked; ``None`` for a traced (lazy) one, which cannot be checked."""
-        if _checks._is_foreign_array(value):
+        if type(value) is not float and type(value) is not int and _checks._is_foreign_array(value):
             a = _checks.float_array(value, name, finite=False)
             if a.ndim != 0:
                 raise ShapeError(f"`{name}` must be a single number, got shape {tuple(a.shape)}")

@@ -140,3 +140,27 @@ def test_cli_dask_errors_are_one_line(tmp_path):
     r = _run_cli("transform", str(npy), str(tmp_path / "o.npy"), "--rotate-x", "90", "--scheduler", "tcp://127.0.0.1:9")
     assert r.returncode == 1 and "scheduler" in r.stderr and "Traceback" not in r.stderr
     assert not (tmp_path / "o.npy").exists()
+
+
+def test_chunked_reader_checks_like_the_streaming_reader(tmp_path):
+    from xyzw.io import FileFormatError
+
+    good = tmp_path / "p.npy"
+    np.save(good, np.zeros((10, 3)))
+    with pytest.raises(ValueError, match="`chunk` must be a positive number of rows, got 0"):
+        chunked.read_npy(good, chunk=0)
+    garbage = tmp_path / "g.npy"
+    garbage.write_bytes(b"not an npy file")
+    with pytest.raises(FileFormatError, match="not a readable .npy file"):
+        chunked.read_npy(garbage)
+    wide = tmp_path / "w.npy"
+    np.save(wide, np.zeros((10, 4)))
+    with pytest.raises(FileFormatError, match=r"expected shape \(N, 3\) or \(N, 6\)"):
+        chunked.read_npy(wide)
+    rows = np.zeros((10, 3))
+    rows[7, 1] = np.nan
+    bad = tmp_path / "nan.npy"
+    np.save(bad, rows)
+    r = _run_cli("transform", str(bad), str(tmp_path / "o.npy"), "--rotate-x", "90deg", "--dask", "--chunk", "4")
+    assert r.returncode == 1 and "row 8 holds a non-finite value" in r.stderr and "Traceback" not in r.stderr
+    assert not (tmp_path / "o.npy").exists() and sorted(p.name for p in tmp_path.iterdir()) == ["g.npy", "nan.npy", "p.npy", "w.npy"]

@@ -134,6 +134,11 @@ def is_lazy(a: Any) -> bool:
     return mod.startswith("dask")
 
 
+def is_dask(a: Any) -> bool:
+    """True for a Dask array (which xyzw runs chunk by chunk, see :mod:`xyzw._dask`)."""
+    return type(a).__module__.startswith("dask")
+
+
 def host(a: Any) -> Any:
     """The values of ``a`` as a NumPy array, or ``None`` when ``a`` is lazy (see :func:`is_lazy`).
 
@@ -192,15 +197,6 @@ def require_concrete(a: Any, what: str) -> None:
         raise TypeError(
             f"{what} needs concrete values (it decides on the host); call it outside jax.jit / jax.vmap, or .compute() a Dask array first"
         )
-
-
-def namespace(a: Any) -> Any:
-    """The array namespace of ``a`` (NumPy itself for NumPy arrays)."""
-    if isinstance(a, np.ndarray):
-        return np
-    import array_api_compat
-
-    return array_api_compat.array_namespace(a)
 
 
 def _foreign(x: Any, name: str, trailing: tuple[int, ...], *, finite: bool) -> Any:

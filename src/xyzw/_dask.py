@@ -14,9 +14,16 @@ from typing import Any
 
 import numpy as np
 
+from ._checks import is_dask
 
-def is_dask(x: Any) -> bool:
-    return type(x).__module__.startswith("dask")
+
+def map_matrices(a: Any, fn: Any, tail: tuple[int, ...]) -> Any:
+    """``fn`` (a NumPy function of ``(n, k, k)`` blocks giving ``(n, *tail)``) over a Dask array of
+    matrices, one task per chunk of whole matrices; its checks raise when the chunk is computed."""
+    blocks = a.rechunk({a.ndim - 2: -1, a.ndim - 1: -1})
+    if tail == tuple(a.shape[-2:]):
+        return blocks.map_blocks(fn, dtype=a.dtype)
+    return blocks.map_blocks(fn, drop_axis=a.ndim - 1, chunks=(*blocks.chunks[:-2], tail), dtype=a.dtype)
 
 
 def any_dask(arrays: tuple[Any, ...], params: dict[str, Any]) -> bool:

@@ -25,8 +25,6 @@ from typing import Any
 
 import numpy as np
 
-from .errors import XyzwError
-
 __all__ = ["PeakMemory", "client", "read_npy", "transform_npy", "write_npy"]
 
 
@@ -39,23 +37,31 @@ def require_dask() -> Any:
 
 
 def _header(path: Path) -> tuple[tuple[int, ...], Any]:
-    a = np.load(path, mmap_mode="r")
-    if a.ndim != 2 or a.shape[1] not in (3, 6):
-        raise XyzwError(f"{path}: expected an (N, 3) or (N, 6) array of points, got shape {a.shape}")
+    from .io import _open_npy
+
+    a = _open_npy(path)  # the point-file checks of the streaming reader: numeric, (N, 3) or (N, 6)
     return tuple(a.shape), a.dtype
 
 
 def _read_block(path: str, start: int, stop: int) -> Any:
-    return np.array(np.load(path, mmap_mode="r")[start:stop])
+    from .io import _check_rows
+
+    block = np.array(np.load(path, mmap_mode="r")[start:stop], dtype=np.float64)
+    _check_rows(block, Path(path).name, start)  # a non-finite row fails the run, as it does when streaming
+    return block
 
 
 def read_npy(path: str | os.PathLike[str], chunk: int = 1_000_000) -> Any:
-    """An ``(N, k)`` ``.npy`` file as a Dask array of ``chunk`` rows per block, each read by its own task."""
+    """An ``(N, k)`` ``.npy`` file of points as a float64 Dask array of ``chunk`` rows per block, each
+    read (and checked for non-finite rows) by its own task."""
     da = require_dask()
     from dask import delayed  # type: ignore[import-untyped]
 
+    if isinstance(chunk, bool) or not isinstance(chunk, int | np.integer) or chunk <= 0:
+        raise ValueError(f"`chunk` must be a positive number of rows, got {chunk!r}")
     p = Path(path)
-    (n, k), dtype = _header(p)
+    (n, k), _dtype = _header(p)
+    dtype = np.dtype(np.float64)
     blocks = [
         da.from_delayed(delayed(_read_block)(str(p), s, min(s + chunk, n)), shape=(min(s + chunk, n) - s, k), dtype=dtype)
         for s in range(0, n, chunk)
@@ -116,8 +122,8 @@ def transform_npy(src: str | os.PathLike[str], dst: str | os.PathLike[str], tran
     """
     da = require_dask()
     s = Path(src)
-    (_n, k), _dtype = _header(s)
-    rows = read_npy(s, chunk).astype(np.float64)
+    (_n, k), _ = _header(s)
+    rows = read_npy(s, chunk)
     parts = [transform.apply_points(rows[:, :3])]
     if k == 6:
         parts.append(transform.apply_normals(rows[:, 3:]))

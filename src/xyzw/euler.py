@@ -164,13 +164,10 @@ class Euler(Frozen):
         """
         tol = lock_tolerance(self.angles.dtype) if atol is None else float(atol)
         mid = self.angles[..., 1]
-        if isinstance(mid, np.ndarray | np.floating):
-            m = np.abs(np.mod(mid + np.pi / 2, np.pi) - np.pi / 2) if self.proper else np.abs(np.mod(mid, np.pi) - np.pi / 2)
-            return readonly(np.asarray(m <= tol))
-        xp = _checks.namespace(mid)
         shifted = mid + np.pi / 2 if self.proper else mid
-        m = xp.abs(shifted - np.pi * xp.floor(shifted / np.pi) - np.pi / 2)
-        return m <= tol
+        # the distance of the middle angle from the lock values: |(shifted mod π) − π/2|
+        locked = num.abs(shifted - np.pi * num.floor(shifted / np.pi) - np.pi / 2) <= tol
+        return readonly(np.asarray(locked)) if isinstance(locked, np.ndarray | np.bool_) else locked
 
     def lerp(self, other: Euler, t: Any) -> Euler:
         """Each angle along its shortest arc: a + t · wrap(b − a) (the course's fix for the long way round)."""

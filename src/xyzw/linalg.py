@@ -102,7 +102,7 @@ def condition_number(m: Any) -> Any:
 
 def _inverse_unchecked(a: Any) -> tuple[Any, Any, Any]:
     n = a.shape[-1]
-    xp = _checks.namespace(a)
+    xp = num.namespace(a)
     with np.errstate(all="ignore"):  # det may overflow to inf for a huge, well-conditioned matrix
         flat = call(_mat.inverse_checked, a, matrix=(True,), traced=True, n=n)
     inv = xp.reshape(flat[..., : n * n], (*flat.shape[:-1], n, n)) + 0.0  # no -0.0 from the cofactor signs
@@ -172,8 +172,10 @@ def orthonormalize(m: Any, method: str = "svd") -> Any:
         raise ValueError(f"`method` must be 'svd' or 'gram-schmidt', got {method!r}")
     if method == "gram-schmidt" and n != 3:
         raise ShapeError(f"method='gram-schmidt' takes (..., 3, 3) matrices, got {tuple(a.shape)}")
-    if type(a).__module__.startswith("dask"):  # per chunk, on NumPy blocks of whole matrices
-        return a.rechunk({a.ndim - 2: -1, a.ndim - 1: -1}).map_blocks(orthonormalize, method=method, dtype=a.dtype)
+    if _checks.is_dask(a):  # per chunk, on NumPy blocks of whole matrices
+        from ._dask import map_matrices
+
+        return map_matrices(a, lambda b: orthonormalize(b, method=method), tuple(a.shape[-2:]))
     host = _checks.host(a)
     if host is not None:
         u, sv, vt = np.linalg.svd(host)
@@ -187,14 +189,14 @@ def orthonormalize(m: Any, method: str = "svd") -> Any:
         return readonly(_lift.join(_mat.gram_schmidt3(_lift.split_matrix(a))[0], a, (3, 3)))
     # other namespaces: a 2x2 in closed form; a 3x3 by Newton's iteration, differentiable
     # (an SVD's gradient is NaN at repeated singular values, i.e. at every rotation)
-    out = call(_polar2, a, matrix=(True,), trailing=(2, 2)) if n == 2 else polar(a, steps=10, scaled=True)
+    out = call(_mat.polar2, a, matrix=(True,), trailing=(2, 2)) if n == 2 else _polar(a, steps=10, scaled=True)
     if host is None:  # lazy: rank-deficient elements come out NaN
         _inv, _d, cond = _inverse_unchecked(a)
         out = _checks.poison(out, ~(cond <= 1.0 / (n * _checks.eps(a.dtype))), 2)
     return readonly(out)
 
 
-def polar(a: Any, *, steps: int, scaled: bool) -> Any:
+def _polar(a: Any, *, steps: int, scaled: bool) -> Any:
     """The orthogonal polar factor of non-singular matrices in any array namespace, by Newton's
     iteration X ← (γX + X⁻ᵀ/γ)/2, with Higham's scaling γ = √(‖X⁻¹‖_F/‖X‖_F) when ``scaled``.
 
@@ -205,7 +207,7 @@ def polar(a: Any, *, steps: int, scaled: bool) -> Any:
     with whole-matrix operations: unrolled component by component, the gradient of
     ten steps takes XLA minutes to compile.
     """
-    xp = _checks.namespace(a)
+    xp = num.namespace(a)
     x = a
     for _ in range(steps):
         inv_t = xp.matrix_transpose(xp.linalg.inv(x))
@@ -215,21 +217,6 @@ def polar(a: Any, *, steps: int, scaled: bool) -> Any:
         else:
             x = (x + inv_t) * 0.5
     return x
-
-
-def _polar2(m: Any) -> Any:
-    """The orthogonal polar factor of a 2x2: [[a, b], [c, d]] → the rotation or reflection nearest to it."""
-    a, b, c, d = m
-    det = a * d - b * c
-    # proper part: rotation by atan2(c − b, a + d); improper part: reflection; pick by the sign of det
-    p, q = a + d, c - b
-    r, s = a - d, c + b
-    n1 = num.hypot(p, q)
-    n2 = num.hypot(r, s)
-    proper = det >= 0
-    cp, sp = p / num.guard(n1 == 0, 1.0, n1), q / num.guard(n1 == 0, 1.0, n1)
-    cr, sr = r / num.guard(n2 == 0, 1.0, n2), s / num.guard(n2 == 0, 1.0, n2)
-    return (num.where(proper, cp, cr), num.where(proper, -sp, sr), num.where(proper, sp, sr), num.where(proper, cp, -cr))
 
 
 def rotation_measures(a: Any) -> tuple[Any, Any]:
@@ -243,7 +230,7 @@ def rotation_measures(a: Any) -> tuple[Any, Any]:
     if not isinstance(a, np.ndarray):
         if n == 3:
             checks = call(_mat.rotation_check, a, matrix=(True,))
-            xp = _checks.namespace(a)
+            xp = num.namespace(a)
             err = checks[..., 1]
             return checks[..., 0], xp.where(xp.isnan(err), xp.asarray(float("inf"), dtype=err.dtype), err)
         a = _checks.to_numpy(a)

@@ -16,6 +16,7 @@ import numpy as np
 
 from . import _checks, _lift, linalg
 from ._kernels import mat as _mat
+from ._kernels import num
 from ._kernels import quat as _q
 from ._value import Frozen, array_repr, call, readonly, wider
 from .errors import DegenerateInputError, FrameMismatchError, NotARotationError, ShapeError, format_indices
@@ -123,35 +124,18 @@ class Rotation(Frozen):
         a = _checks.float_array(m, "matrix", (3, 3), keep=False)
         if assume_valid:
             return cls._trusted(call(_q.from_matrix, a, matrix=(True,)))
-        if type(a).__module__.startswith("dask"):  # per chunk of whole matrices, checked when computed
-            blocks = a.rechunk({a.ndim - 2: -1, a.ndim - 1: -1})
-            return cls._trusted(
-                blocks.map_blocks(
-                    lambda b: np.asarray(cls.from_matrix(b, orthonormalize=orthonormalize, atol=atol).wxyz),
-                    drop_axis=a.ndim - 1, chunks=(*blocks.chunks[:-2], (4,)), dtype=a.dtype,
-                )
-            )  # fmt: skip
+        if _checks.is_dask(a):  # per chunk of whole matrices, checked when computed
+            from ._dask import map_matrices
+
+            def per_chunk(b: Any) -> Any:
+                return np.asarray(cls.from_matrix(b, orthonormalize=orthonormalize, atol=atol).wxyz)
+
+            return cls._trusted(map_matrices(a, per_chunk, (4,)))
         if not isinstance(a, np.ndarray):
             return cls._trusted(_from_foreign_matrix(a, orthonormalize, atol))
         host = a.astype(np.float64, copy=False)
         d, err = linalg.rotation_measures(host)  # huge entries measure as inf and are refused below
-        nonpos = ~(d > 0)
-        if np.any(nonpos):
-            i = tuple(np.argwhere(np.atleast_1d(nonpos))[0]) if nonpos.ndim else ()
-            raise NotARotationError(
-                f"Non-positive determinant (left-handed or null coordinate frame) in rotation matrix `matrix` "
-                f"at batch index {format_indices(nonpos)}: det={float(np.asarray(d)[i]):.6g}"
-            )
-        tol = linalg._default_atol(a) if atol is None else float(atol)
-        far = err > tol
-        if np.any(far) and not orthonormalize:
-            i = tuple(np.argwhere(np.atleast_1d(far))[0]) if far.ndim else ()
-            raise NotARotationError(
-                f"`matrix` is not a rotation at batch index {format_indices(far)}: max |RᵀR − I| = "
-                f"{float(np.asarray(err)[i]):.2e} > tol {tol:.0e}, det = {float(np.asarray(d)[i]):.6g}. "
-                "Pass orthonormalize=True to project onto the nearest rotation, or remove scale first "
-                "(Transform.decompose)."
-            )
+        _refuse_non_rotations(d, err, linalg._default_atol(a) if atol is None else float(atol), orthonormalize)
         creep = err > 16 * _checks.eps(a.dtype)
         if np.any(creep):
             # nearest rotation by SVD (polar factor), for the elements that need it
@@ -420,18 +404,11 @@ class Rotation(Frozen):
     def mean(cls, rotations: Rotation, weights: Any = None) -> Rotation:
         """The chordal L2 mean (Markley): the eigenvector of Σ wᵢ qᵢ qᵢᵀ with the largest eigenvalue."""
         a = rotations.wxyz
-        if type(a).__module__.startswith("dask"):  # the mean is one value: reduce, then finish on the host
+        if _checks.is_dask(a):  # the mean is one value: reduce, then finish on the host
             a = np.asarray(a.compute())
-        if not isinstance(a, np.ndarray):
-            return cls._trusted(_mean_foreign(a, weights))
-        q = a.reshape(-1, 4).astype(np.float64)
-        if q.shape[0] == 0:
-            raise DegenerateInputError("cannot average an empty batch of `rotations`")
-        w = np.ones(q.shape[0]) if weights is None else _checks.to_numpy(_checks.float_array(weights, "weights")).reshape(-1)
-        _check_weights(w, q.shape[0])
-        mtx = np.einsum("n,ni,nj->ij", w, q, q)
-        _, vecs = np.linalg.eigh(mtx)
-        return cls._trusted(call(_q.normalize, vecs[:, -1].astype(rotations.dtype)))
+        if isinstance(a, np.ndarray):  # NumPy float32 computes in float64, as everywhere
+            return cls._trusted(_mean(a.astype(np.float64), weights).astype(a.dtype))
+        return cls._trusted(_mean(a, weights))
 
     def canonical(self) -> Rotation:
         """±q with w ≥ 0 (ties: first non-zero of x, y, z positive)."""
@@ -459,30 +436,47 @@ def _nonzero(v: Any, message: str) -> None:
         raise DegenerateInputError(message.format(format_indices(z)))
 
 
-def _check_weights(w: Any, n: int) -> None:
-    if w.shape[0] != n:
-        raise ShapeError(f"Expected `weights` to have {n} entries (one per rotation), got {w.shape[0]}")
-    if np.any(w < 0) or not np.any(w > 0):
-        raise DegenerateInputError("`weights` must be non-negative with a positive sum")
-
-
-def _mean_foreign(a: Any, weights: Any) -> Any:
+def _mean(a: Any, weights: Any) -> Any:
     """Markley's mean in the array's own namespace (eigh is differentiable where the top eigenvalue is simple)."""
-    xp = _checks.namespace(a)
+    xp = num.namespace(a)
     q = xp.reshape(a, (-1, 4))
-    if q.shape[0] == 0:
+    n = q.shape[0]
+    if n == 0:
         raise DegenerateInputError("cannot average an empty batch of `rotations`")
     if weights is None:
-        w = xp.ones((q.shape[0],), dtype=a.dtype)
+        w = xp.ones((n,), dtype=a.dtype)
     else:
         w = xp.reshape(_checks.float_array(weights, "weights"), (-1,))
+        if w.shape[0] != n:
+            raise ShapeError(f"Expected `weights` to have {n} entries (one per rotation), got {w.shape[0]}")
         hw = _checks.host(w)
-        if hw is not None:
-            _check_weights(hw, q.shape[0])
-    mtx = xp.matmul(xp.permute_dims(q * w[:, None], (1, 0)), q)
+        if hw is not None and (np.any(hw < 0) or not np.any(hw > 0)):
+            raise DegenerateInputError("`weights` must be non-negative with a positive sum")
+        w = w if w.dtype == a.dtype else (w.astype(a.dtype) if xp is np else xp.astype(w, a.dtype))
+    mtx = xp.matmul((q * w[:, None]).T, q)
     _, vecs = xp.linalg.eigh(mtx)
     top = vecs[:, -1]
     return call(_q.normalize, top * xp.where(top[0] < 0, -1.0, 1.0))
+
+
+def _refuse_non_rotations(d: Any, err: Any, tol: float, orthonormalize: bool) -> None:
+    """NotARotationError where det ≤ 0, or (unless ``orthonormalize``) where max |RᵀR − I| > ``tol`` (host arrays)."""
+    nonpos = ~(d > 0)
+    if np.any(nonpos):
+        i = tuple(np.argwhere(np.atleast_1d(nonpos))[0]) if nonpos.ndim else ()
+        raise NotARotationError(
+            f"Non-positive determinant (left-handed or null coordinate frame) in rotation matrix `matrix` "
+            f"at batch index {format_indices(nonpos)}: det={float(np.asarray(d)[i]):.6g}"
+        )
+    far = err > tol
+    if np.any(far) and not orthonormalize:
+        i = tuple(np.argwhere(np.atleast_1d(far))[0]) if far.ndim else ()
+        raise NotARotationError(
+            f"`matrix` is not a rotation at batch index {format_indices(far)}: max |RᵀR − I| = "
+            f"{float(np.asarray(err)[i]):.2e} > tol {tol:.0e}, det = {float(np.asarray(d)[i]):.6g}. "
+            "Pass orthonormalize=True to project onto the nearest rotation, or remove scale first "
+            "(Transform.decompose)."
+        )
 
 
 def _from_foreign_matrix(a: Any, orthonormalize: bool, atol: float | None) -> Any:
@@ -499,21 +493,9 @@ def _from_foreign_matrix(a: Any, orthonormalize: bool, atol: float | None) -> An
     tol = linalg._default_atol(a) if atol is None else float(atol)
     bad = ~(d > 0) if orthonormalize else ~(d > 0) | (err > tol)
     hb = _checks.host(bad)
-    if hb is not None and np.any(hb):
-        hd, he = _checks.to_numpy(d), _checks.to_numpy(err)
-        i = tuple(np.argwhere(np.atleast_1d(hb))[0]) if hb.ndim else ()
-        if not np.atleast_1d(hd > 0)[i if hb.ndim else 0]:
-            raise NotARotationError(
-                f"Non-positive determinant (left-handed or null coordinate frame) in rotation matrix `matrix` "
-                f"at batch index {format_indices(hb)}: det={float(np.asarray(hd)[i]):.6g}"
-            )
-        raise NotARotationError(
-            f"`matrix` is not a rotation at batch index {format_indices(hb)}: max |RᵀR − I| = "
-            f"{float(np.asarray(he)[i]):.2e} > tol {tol:.0e}, det = {float(np.asarray(hd)[i]):.6g}. "
-            "Pass orthonormalize=True to project onto the nearest rotation, or remove scale first "
-            "(Transform.decompose)."
-        )
-    m = linalg.polar(a, steps=10 if orthonormalize else 3, scaled=orthonormalize)
+    if hb is not None:
+        _refuse_non_rotations(_checks.to_numpy(d), _checks.to_numpy(err), tol, orthonormalize)
+    m = linalg._polar(a, steps=10 if orthonormalize else 3, scaled=orthonormalize)
     q = call(_q.from_matrix, m, matrix=(True,))
     return q if hb is not None else _checks.poison(q, bad, 1)
 

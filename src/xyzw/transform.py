@@ -286,27 +286,25 @@ class Transform(Frozen):
         a = _checks.float_array(m, "m", (4, 4))
         tol = 8 * _checks.eps(a.dtype)
         host = _checks.host(a)
-        if host is None:  # lazy: the elements with a wrong last row come out NaN
-            xp = _checks.namespace(a)
-            row = xp.asarray([0.0, 0.0, 0.0, 1.0], dtype=a.dtype)
-            bad = xp.any(xp.abs(a[..., 3, :] - row) > tol, axis=-1)
-            fixed = xp.concat([a[..., :3, :], xp.broadcast_to(row, (*a.shape[:-2], 1, 4))], axis=-2)
-            return cls._trusted(_checks.poison(fixed, bad, 2), K.AFFINE)
-        last = host[..., 3, :]
-        bad = np.any(np.abs(last - np.array([0.0, 0.0, 0.0, 1.0])) > tol, axis=-1)
-        if np.any(bad):
-            first = last[tuple(np.argwhere(np.atleast_1d(bad))[0])] if last.ndim > 1 else last
-            raise XyzwError(
-                f"last row of transformation matrix `m` must be [0, 0, 0, 1], got {np.array2string(first, separator=', ')} "
-                f"at batch index {format_indices(bad)}; a projective matrix belongs to xyzw.Projection"
-            )
+        if host is not None:
+            last = host[..., 3, :]
+            bad = np.any(np.abs(last - np.array([0.0, 0.0, 0.0, 1.0])) > tol, axis=-1)
+            if np.any(bad):
+                first = last[tuple(np.argwhere(np.atleast_1d(bad))[0])] if last.ndim > 1 else last
+                raise XyzwError(
+                    f"last row of transformation matrix `m` must be [0, 0, 0, 1], got {np.array2string(first, separator=', ')} "
+                    f"at batch index {format_indices(bad)}; a projective matrix belongs to xyzw.Projection"
+                )
         if isinstance(a, np.ndarray):
             fixed = host.copy()
             fixed[..., 3, :] = (0.0, 0.0, 0.0, 1.0)
-        else:  # the exact last row, keeping the array's namespace, device and autodiff graph
-            xp = _checks.namespace(a)
-            row = xp.asarray([0.0, 0.0, 0.0, 1.0], dtype=a.dtype, device=_device(a))
-            fixed = xp.concat([a[..., :3, :], xp.broadcast_to(row, (*a.shape[:-2], 1, 4))], axis=-2)
+            return cls._trusted(fixed, _infer_kind(fixed))
+        # the exact last row, keeping the array's namespace, device and autodiff graph
+        xp = num.namespace(a)
+        row = xp.asarray([0.0, 0.0, 0.0, 1.0], dtype=a.dtype, device=_device(a))
+        fixed = xp.concat([a[..., :3, :], xp.broadcast_to(row, (*a.shape[:-2], 1, 4))], axis=-2)
+        if host is None:  # lazy: the elements with a wrong last row come out NaN
+            return cls._trusted(_checks.poison(fixed, xp.any(xp.abs(a[..., 3, :] - row) > tol, axis=-1), 2), K.AFFINE)
         return cls._trusted(fixed, _infer_kind(fixed))
 
     # --- accessors ------------------------------------------------------
@@ -514,7 +512,7 @@ class Transform(Frozen):
             bad = sv[..., -1] <= 3 * _checks.eps(lin.dtype) * sv[..., 0]
             if np.any(bad):
                 raise SingularMatrixError(f"cannot decompose a transform whose linear part is singular (batch index {format_indices(bad)})")
-        parts = _lift.join(_decompose_kernel(_lift.split_matrix(self.matrix)), self.matrix)
+        parts = _lift.join(_aff.decompose(_lift.split_matrix(self.matrix)), self.matrix)
         return Decomposition(
             translation=readonly(parts[..., 0:3] + 0.0),
             rotation=Rotation.from_matrix(_reshape(parts[..., 3:12], (*parts.shape[:-1], 3, 3)), orthonormalize=True),
@@ -553,20 +551,8 @@ def _affine_from_inverse_linear(li: Any, t: Any) -> Any:
     return _aff.build(li, (-u[0], -u[1], -u[2]))
 
 
-def _decompose_kernel(m: Any) -> Any:
-    """(t, Q, scale, shear) of L = Q K D by Gram–Schmidt; a reflection goes to a negative x scale."""
-    q, u = _mat.gram_schmidt3(_aff.linear(m))
-    t = _aff.translation_of(m)
-    flip = _mat.det(q, 3) < 0
-    sign = num.where(flip, -1.0, 1.0)
-    q = (q[0] * sign, q[1], q[2], q[3] * sign, q[4], q[5], q[6] * sign, q[7], q[8])
-    scale = (u[0] * sign, u[4], u[8])
-    shear = (u[1] / u[4] * sign, u[2] / u[8] * sign, u[5] / u[8])
-    return (*t, *q, *scale, *shear)
-
-
 def _reshape(a: Any, shape: tuple[int, ...]) -> Any:
-    return a.reshape(shape) if isinstance(a, np.ndarray) else _checks.namespace(a).reshape(a, shape)
+    return a.reshape(shape) if isinstance(a, np.ndarray) else num.namespace(a).reshape(a, shape)
 
 
 def _device(a: Any) -> Any:

@@ -154,3 +154,15 @@ def inverse_affine(m: M4) -> tuple[M4, Any]:
     li, d = mat.inverse(linear(m), 3)
     t = mat.matvec(li, translation_of(m), 3)
     return build(li, (-t[0], -t[1], -t[2])), d
+
+
+def decompose(m: M4) -> tuple[Any, ...]:
+    """(t, Q, scale, shear) with L = Q·K·D by Gram–Schmidt on the columns of L (K unit upper
+    triangular, shear = (K₀₁, K₀₂, K₁₂)); a reflection goes to a negative x scale, so Q is proper."""
+    q, u = mat.gram_schmidt3(linear(m))
+    t = translation_of(m)
+    sign = num.where(mat.det(q, 3) < 0, -1.0, 1.0)
+    q = (q[0] * sign, q[1], q[2], q[3] * sign, q[4], q[5], q[6] * sign, q[7], q[8])
+    scale = (u[0] * sign, u[4], u[8])
+    shear = (u[1] / u[4] * sign, u[2] / u[8] * sign, u[5] / u[8])
+    return (*t, *q, *scale, *shear)

@@ -169,3 +169,18 @@ def _norm(a: tuple[Any, ...]) -> Any:
     k = num.safe_scale(a[0] * a[0] + a[1] * a[1] + a[2] * a[2], *a)
     x, y, z = a[0] * k, a[1] * k, a[2] * k
     return num.sqrt(x * x + y * y + z * z) / k
+
+
+def polar2(m: M) -> M:
+    """The orthogonal polar factor of a 2x2: [[a, b], [c, d]] → the rotation or reflection nearest to it."""
+    a, b, c, d = m
+    det = a * d - b * c
+    # proper part: rotation by atan2(c − b, a + d); improper part: reflection; pick by the sign of det
+    p, q = a + d, c - b
+    r, s = a - d, c + b
+    n1 = num.hypot(p, q)
+    n2 = num.hypot(r, s)
+    proper = det >= 0
+    cp, sp = p / num.guard(n1 == 0, 1.0, n1), q / num.guard(n1 == 0, 1.0, n1)
+    cr, sr = r / num.guard(n2 == 0, 1.0, n2), s / num.guard(n2 == 0, 1.0, n2)
+    return (num.where(proper, cp, cr), num.where(proper, -sp, sr), num.where(proper, sp, sr), num.where(proper, cp, -cr))

@@ -180,23 +180,27 @@ def sqrt0(s: Any) -> Any:
     return where(zero, 0.0, sqrt(where(zero, 1.0, s)))
 
 
+def _origin(a: Any, b: Any) -> Any:
+    """Where a = b = 0, for the functions of two arguments whose derivative is undefined there;
+    ``None`` when no gradient can flow (Python floats, NumPy, the tracer, sympy)."""
+    if (isinstance(a, _PY) and isinstance(b, _PY)) or _differentiable(a, b) is None:
+        return None
+    return (a == 0) & (b == 0)
+
+
 def atan2_0(y: Any, x: Any) -> Any:
     """atan2(y, x) whose derivative at the origin is finite (the value there is unchanged: ±0 or ±π)."""
-    if (type(y) is float or type(y) is int) and (type(x) is float or type(x) is int):
-        return math.atan2(y, x)
-    if _differentiable(y, x) is None:
+    origin = _origin(y, x)
+    if origin is None:
         return atan2(y, x)
-    origin = (y == 0) & (x == 0)
     return atan2(y, where(origin, copysign(1.0, x), x))
 
 
 def hypot0(a: Any, b: Any) -> Any:
     """hypot(a, b) whose derivative at a = b = 0 is taken as 0."""
-    if (type(a) is float or type(a) is int) and (type(b) is float or type(b) is int):
-        return math.hypot(a, b)
-    if _differentiable(a, b) is None:
+    origin = _origin(a, b)
+    if origin is None:
         return hypot(a, b)
-    origin = (a == 0) & (b == 0)
     return where(origin, 0.0, hypot(where(origin, 1.0, a), b))
 
 

@@ -151,7 +151,7 @@ def test_chunked_reader_checks_like_the_streaming_reader(tmp_path):
         chunked.read_npy(good, chunk=0)
     garbage = tmp_path / "g.npy"
     garbage.write_bytes(b"not an npy file")
-    with pytest.raises(FileFormatError, match="not a readable .npy file"):
+    with pytest.raises(FileFormatError, match=r"not a readable \.npy file"):
         chunked.read_npy(garbage)
     wide = tmp_path / "w.npy"
     np.save(wide, np.zeros((10, 4)))

@@ -355,3 +355,11 @@ def test_values_built_from_numpy_pass_through_jit_when_jax_came_first():
     )
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
     assert r.returncode == 0, r.stderr
+
+
+def test_projection_parameters_must_be_single_numbers():
+    torch = pytest.importorskip("torch")
+    with pytest.raises(xw.ShapeError, match=r"`fov_y` must be a single number, got shape \(2,\)"):
+        xw.Projection.perspective(torch.ones(2), 1.5, 0.1, 100.0, forward="-z", depth_range=(-1, 1))
+    with pytest.raises(ValueError, match=r"`near` must be > 0, got -1.0"):
+        xw.Projection.perspective(1.0, 1.5, torch.tensor(-1.0), 100.0, forward="-z", depth_range=(-1, 1))

@@ -23,15 +23,17 @@ def _is_foreign_array(x: Any) -> bool:
     return bool(array_api_compat.is_array_api_obj(x))
 
 
-_EPS: dict[Any, float] = {np.dtype(np.float64): 2.220446049250313e-16, np.dtype(np.float32): 1.1920929e-07}
+_EPS: dict[str, float] = {"float64": 2.220446049250313e-16, "float32": 1.1920929e-07}
 
 
 def eps(dtype: Any) -> float:
     """Machine epsilon of a floating dtype (NumPy or array API)."""
-    e = _EPS.get(dtype)
+    # keyed by name: other libraries' dtype objects must not be compared with NumPy's
+    key = str(dtype)
+    e = _EPS.get(key)
     if e is None:
-        e = 1.1920929e-07 if "float32" in str(dtype) else 2.220446049250313e-16
-        _EPS[dtype] = e
+        e = 1.1920929e-07 if "float32" in key else 2.220446049250313e-16
+        _EPS[key] = e
     return e
 
 

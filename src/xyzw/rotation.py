@@ -38,7 +38,7 @@ def _normalized(a: Any, name: str, kernel: Any) -> Any:
     """``kernel`` normalises quaternions; a zero one comes out as NaN (0/0), named here."""
     try:
         with np.errstate(all="ignore"):
-            out = call(kernel, a)
+            out = call(kernel, a, tol=4 * _checks.eps(getattr(a, "dtype", None)))
     except ZeroDivisionError:  # a single value runs on Python floats, where 0/0 raises
         raise DegenerateInputError(f"Cannot normalize `{name}`: zero norm at batch index [()]") from None
     host = _checks.host(out)
@@ -94,9 +94,13 @@ class Rotation(Frozen):
 
     @classmethod
     def from_quat_wxyz(cls, wxyz: Any) -> Rotation:
-        """From quaternions ``(..., 4)`` in (w, x, y, z) order, normalised exactly at any scale."""
+        """From quaternions ``(..., 4)`` in (w, x, y, z) order, normalised exactly at any scale.
+
+        A quaternion already unit to 4 eps of its dtype is stored as given
+        (``.wxyz`` returns it bit for bit); the others are divided by their norm.
+        """
         a = _quat(wxyz, "wxyz")
-        return cls._trusted(_normalized(a, "wxyz", _q.normalize))
+        return cls._trusted(_normalized(a, "wxyz", _q.normalize_rotation))
 
     @classmethod
     def from_quat_xyzw(cls, xyzw: Any) -> Rotation:
@@ -505,8 +509,8 @@ def _compose(a: Any, b: Any) -> Any:
     return _q.renormalize(_q.mul(a, b))
 
 
-def _normalize_xyzw(q: Any) -> Any:
-    return _q.normalize((q[3], q[0], q[1], q[2]))
+def _normalize_xyzw(q: Any, tol: float) -> Any:
+    return _q.normalize_rotation((q[3], q[0], q[1], q[2]), tol)
 
 
 def _mat3_apply(m: Any, v: Any) -> Any:

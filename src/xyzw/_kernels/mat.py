@@ -96,6 +96,8 @@ def inverse_checked(m: M, n: int) -> M:
     s = num.scale_of(*m)
     a = tuple(x / s for x in m)
     inv, d = inverse(a, n)
+    if not num.is_symbolic(*a):
+        inv = _newton_step(a, inv, n)
     norm_a = _norm1(a, n)
     norm_inv = _norm1(inv, n)
     cond = num.guard(d == 0, math.inf, norm_a * norm_inv)
@@ -103,6 +105,19 @@ def inverse_checked(m: M, n: int) -> M:
     for _ in range(n - 1):
         scale_n = scale_n * s
     return (*(x / s for x in inv), d * scale_n, cond)
+
+
+def _newton_step(a: M, x: M, n: int) -> M:
+    """X + X(I − AX): one step of Newton's iteration for A⁻¹ from the adjugate's X.
+
+    In floating point the cofactor formula is off by a few eps times the
+    condition number; the step brings it to about LU's accuracy
+    (docs/precision.md). Exact arithmetic needs no step and skips it.
+    """
+    ax = matmul(a, x, n)
+    residual = tuple((1.0 if i % (n + 1) == 0 else 0.0) - ax[i] for i in range(n * n))
+    correction = matmul(x, residual, n)
+    return tuple(x[i] + correction[i] for i in range(n * n))
 
 
 def _norm1(m: M, n: int) -> Any:

@@ -165,6 +165,45 @@ def _differentiable(*xs: Any) -> Any:
     return ns
 
 
+_SPLIT = 134217729.0  # 2**27 + 1: Dekker's splitter for float64
+
+
+def _exact_transforms(*xs: Any) -> bool:
+    """Whether error-free transformations apply: IEEE floats without gradients (not sympy, torch, JAX)."""
+    return not is_symbolic(*xs) and _differentiable(*xs) is None
+
+
+def two_prod(a: Any, b: Any) -> tuple[Any, Any]:
+    """(p, e) with p = fl(a·b) and p + e = a·b exactly (Dekker), for |a|, |b| below 1e290.
+
+    Exact number systems and arrays that carry gradients get (a·b, 0).
+    """
+    p = a * b
+    if not _exact_transforms(a, b):
+        return p, 0.0 * p
+    c = _SPLIT * a
+    ah = c - (c - a)
+    al = a - ah
+    c = _SPLIT * b
+    bh = c - (c - b)
+    bl = b - bh
+    return p, ((ah * bh - p) + ah * bl + al * bh) + al * bl
+
+
+def two_sum(a: Any, b: Any) -> tuple[Any, Any]:
+    """(s, e) with s = fl(a + b) and s + e = a + b exactly (Knuth); exact systems get (a + b, 0)."""
+    s = a + b
+    if not _exact_transforms(a, b):
+        return s, 0.0 * s
+    bb = s - a
+    return s, (a - (s - bb)) + (b - bb)
+
+
+def has_gradients(*xs: Any) -> bool:
+    """True for arrays that may carry gradients (PyTorch, JAX, ...): shortcuts whose derivative differs go."""
+    return _differentiable(*xs) is not None
+
+
 def sqrt0(s: Any) -> Any:
     """√s for s ≥ 0 whose derivative at s = 0 is taken as 0 (not ∞).
 

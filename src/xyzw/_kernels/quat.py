@@ -71,6 +71,21 @@ def normalize(q: Q) -> Q:
     return (w / n, x / n, y / n, z / n)
 
 
+def normalize_rotation(q: Q, tol: Any) -> Q:
+    """q / ‖q‖, or q itself when it is unit to rounding already (|‖q‖² − 1| ≤ tol).
+
+    A stored rotation that is unit to a few eps is exact as given (the kernels
+    that read it are homogeneous in q): dividing it by its computed norm would
+    only add a rounding, and for float32 a second one when stored back.
+    Arrays that carry gradients always take q / ‖q‖, whose derivative is the right one.
+    """
+    if num.has_gradients(*q):
+        return normalize(q)
+    keep = num.abs(_sum_squares(q) - 1.0) <= tol
+    n = normalize(q)
+    return (num.guard(keep, q[0], n[0]), num.guard(keep, q[1], n[1]), num.guard(keep, q[2], n[2]), num.guard(keep, q[3], n[3]))
+
+
 def renormalize(q: Q) -> Q:
     """q · (3 − ‖q‖²)/2 for a q that is unit to rounding (a product of unit quaternions).
 
@@ -109,19 +124,23 @@ def sandwich(q: Q, p: V) -> V:
 
 
 def to_matrix(q: Q) -> tuple[Any, ...]:
-    """The rotation matrix of a unit quaternion (row-major 9-tuple).
+    """The rotation matrix of q/‖q‖ for any non-zero q (row-major 9-tuple).
 
-    The diagonal is written w² + x² − y² − z² rather than 1 − 2(y² + z²): equal
-    for unit q, and it rounds less (measured in docs/precision.md).
+    Written homogeneously, diagonal (w² + x² − y² − z²)/‖q‖² and off-diagonal
+    2(xy − wz)/‖q‖², so it is exact for quaternions that are unit only to
+    rounding (float32 storage evaluated in float64 above all), and it rounds
+    less than 1 − 2(y² + z²) (measured in docs/precision.md).
     """
     w, x, y, z = q
     ww, xx, yy, zz = w * w, x * x, y * y, z * z
     xy, xz, yz = x * y, x * z, y * z
     wx, wy, wz = w * x, w * y, w * z
+    r = 1.0 / (ww + xx + yy + zz)
+    s = 2.0 * r
     return (
-        xx - yy - zz + ww, 2 * (xy - wz), 2 * (xz + wy),
-        2 * (xy + wz), -xx + yy - zz + ww, 2 * (yz - wx),
-        2 * (xz - wy), 2 * (yz + wx), -xx - yy + zz + ww,
+        (xx - yy - zz + ww) * r, s * (xy - wz), s * (xz + wy),
+        s * (xy + wz), (-xx + yy - zz + ww) * r, s * (yz - wx),
+        s * (xz - wy), s * (yz + wx), (-xx - yy + zz + ww) * r,
     )  # fmt: skip
 
 
@@ -133,9 +152,10 @@ def from_matrix(m: tuple[Any, ...]) -> Q:
     m00, m01, m02, m10, m11, m12, m20, m21, m22 = m
     tr = m00 + m11 + m22
     cand_w = (1 + tr, m21 - m12, m02 - m20, m10 - m01)
-    cand_x = (m21 - m12, 1 + m00 - m11 - m22, m01 + m10, m02 + m20)
-    cand_y = (m02 - m20, m01 + m10, 1 - m00 + m11 - m22, m12 + m21)
-    cand_z = (m10 - m01, m02 + m20, m12 + m21, 1 - m00 - m11 + m22)
+    # 1 − tr + 2mᵢᵢ rounds less than 1 + mᵢᵢ − mⱼⱼ − mₖₖ on random rotations (docs/precision.md)
+    cand_x = (m21 - m12, 1 - tr + 2 * m00, m01 + m10, m02 + m20)
+    cand_y = (m02 - m20, m01 + m10, 1 - tr + 2 * m11, m12 + m21)
+    cand_z = (m10 - m01, m02 + m20, m12 + m21, 1 - tr + 2 * m22)
     use_w = tr >= num.maximum(num.maximum(m00, m11), m22)
     use_x = (m00 >= m11) & (m00 >= m22)
     use_y = m11 >= m22
@@ -194,12 +214,23 @@ def from_rotvec(v: V) -> Q:
 def to_rotvec(q: Q) -> V:
     """The logarithm map θ n̂ with θ in [0, π] (from the canonical quaternion)."""
     c = canonical(q)
-    n = vector_norm(c)
+    n = _vec.norm_accurate((c[1], c[2], c[3]))
     theta = 2 * num.atan2_0(n, c[0])
     zero = n == 0
+    n_safe = num.guard(zero, 1.0, n)
     # θ/‖v‖ → 2/w as v → 0: the limit keeps the derivative at the identity exact (2/w, not 0)
-    k = num.guard(zero, 2.0 / num.guard(zero, c[0], 1.0), theta / num.guard(zero, 1.0, n))
-    return (c[1] * k, c[2] * k, c[3] * k)
+    k = num.guard(zero, 2.0 / num.guard(zero, c[0], 1.0), theta / n_safe)
+    # θ/‖v‖ = k + k_lo to double length, so each component rounds once after the atan2
+    # (half scipy's worst error; docs/precision.md)
+    p, e = num.two_prod(k, n_safe)
+    k_lo = num.guard(zero, 0.0, ((theta - p) - e) / n_safe)
+    return (_times(c[1], k, k_lo), _times(c[2], k, k_lo), _times(c[3], k, k_lo))
+
+
+def _times(a: Any, k: Any, k_lo: Any) -> Any:
+    """a·(k + k_lo) rounded once (k_lo below half an ulp of k)."""
+    p, e = num.two_prod(a, k)
+    return p + (e + a * k_lo)
 
 
 def exp(q: Q) -> Q:
@@ -283,9 +314,11 @@ def from_euler(a0: Any, a1: Any, a2: Any, axes: tuple[int, int, int], intrinsic:
     q0 = elementary(axes[0], a0)
     q1 = elementary(axes[1], a1)
     q2 = elementary(axes[2], a2)
+    # the first two turns are multiplied first in both frames (that rounds less for extrinsic
+    # angles than (q₂ q₁) q₀, docs/precision.md)
     if intrinsic:
         return mul(mul(q0, q1), q2)
-    return mul(mul(q2, q1), q0)
+    return mul(q2, mul(q1, q0))
 
 
 def to_euler(q: Q, axes: tuple[int, int, int], intrinsic: bool, lock_tol: Any) -> tuple[Any, Any, Any, Any]:
@@ -305,25 +338,36 @@ def to_euler(q: Q, axes: tuple[int, int, int], intrinsic: bool, lock_tol: Any) -
         a, b, c, d = w, v[i], v[j], v[k] * sign
     else:
         a, b, c, d = w - v[j], v[i] + v[k] * sign, v[j] + w, v[k] * sign - v[i]
-    half_sum = num.atan2_0(b, a)
-    half_diff = num.atan2_0(d, c)
-    mid = 2 * num.atan2_0(num.hypot0(c, d), num.hypot0(a, b))
-    near0 = num.abs(mid) <= lock_tol
-    nearpi = num.abs(mid - num.pi) <= lock_tol
+    # half_sum ± half_diff = atan2(b, a) ± atan2(d, c), each as one atan2 of the product
+    # (a + ib)(c ± id): no sum of two rounded angles to round and wrap again (half the worst error)
+    plus = num.atan2_0(b * c + a * d, a * c - b * d)
+    minus = num.atan2_0(b * c - a * d, a * c + b * d)
+    h_cd, h_ab = num.hypot0(c, d), num.hypot0(a, b)
+    if symmetric:
+        mid = 2 * num.atan2_0(h_cd, h_ab)
+        near0 = num.abs(mid) <= lock_tol
+        nearpi = num.abs(mid - num.pi) <= lock_tol
+    else:
+        # 2 atan2(h_cd, h_ab) − π/2 as one atan2 (atan2(y, x) − π/4 = atan2(y − x, y + x) for x, y ≥ 0):
+        # no rounded π/2 to subtract, and exactly 0 where h_cd = h_ab
+        mid = 2 * num.atan2_0(h_cd - h_ab, h_cd + h_ab)
+        near0 = num.abs(mid + num.pi / 2) <= lock_tol
+        nearpi = num.abs(mid - num.pi / 2) <= lock_tol
     locked = near0 | nearpi
-    lock_turn = num.where(near0, 2 * half_sum, 2 * half_diff * (1 if intrinsic else -1))
+    # at lock the coupled turn is 2 half_sum or 2 half_diff, read from the pair that is not ~0
+    # (there the products above vanish with the other pair)
+    lock_half = num.atan2_0(num.where(near0, b, d), num.where(near0, a, c))
+    lock_turn = 2 * lock_half * num.where(near0, 1.0, 1.0 if intrinsic else -1.0)
     if intrinsic:
-        a2 = num.where(locked, 0.0, half_sum - half_diff)
-        a0 = num.where(locked, lock_turn, half_sum + half_diff)
+        a2 = num.where(locked, 0.0, minus)
+        a0 = num.where(locked, lock_turn, plus)
         if not symmetric:
             a0 = a0 * sign
     else:
-        a0 = num.where(locked, lock_turn, half_sum - half_diff)
-        a2 = num.where(locked, 0.0, half_sum + half_diff)
+        a0 = num.where(locked, lock_turn, minus)
+        a2 = num.where(locked, 0.0, plus)
         if not symmetric:
             a2 = a2 * sign
-    if not symmetric:
-        mid = mid - num.pi / 2
     return num.wrap_angle(a0), mid, num.wrap_angle(a2) + 0.0, locked
 
 

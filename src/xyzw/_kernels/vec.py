@@ -42,6 +42,27 @@ def norm(a: V) -> Any:
     return num.sqrt0(x * x + y * y + z * z) / k
 
 
+def norm_accurate(a: V) -> Any:
+    """‖a‖ to about half an ulp: the sum of squares and the square root carried to double length.
+
+    For conversions whose result is only as good as this norm (the rotation
+    vector). Tiny and huge vectors are pre-scaled as in :func:`norm`.
+    """
+    k = num.safe_scale(a[0] * a[0] + a[1] * a[1] + a[2] * a[2], *a)
+    x, y, z = a[0] * k, a[1] * k, a[2] * k
+    px, ex = num.two_prod(x, x)
+    py, ey = num.two_prod(y, y)
+    pz, ez = num.two_prod(z, z)
+    s, e1 = num.two_sum(px, py)
+    s, e2 = num.two_sum(s, pz)
+    lo = (e1 + e2) + (ex + ey + ez)
+    n = num.sqrt0(s)
+    # one Newton step on the double-length square: n + (s + lo − n²) / 2n
+    pn, en = num.two_prod(n, n)
+    n_safe = num.guard(n == 0, 1.0, n)
+    return (n + num.guard(n == 0, 0.0, (((s - pn) - en) + lo) / (2 * n_safe))) / k
+
+
 def normalize(a: V) -> V:
     """a / ‖a‖ (the caller guarantees ‖a‖ > 0); one rounding per component unless pre-scaled."""
     k = num.safe_scale(a[0] * a[0] + a[1] * a[1] + a[2] * a[2], *a)

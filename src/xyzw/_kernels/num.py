@@ -199,6 +199,13 @@ def two_sum(a: Any, b: Any) -> tuple[Any, Any]:
     return s, (a - (s - bb)) + (b - bb)
 
 
+def reciprocal_near_one(x: Any) -> Any:
+    """1/x for x = 1 + δ with |δ| ≤ 1e-7, as 2 − x (relative error δ², no division); exact systems get 1/x."""
+    if is_symbolic(x):
+        return 1 / x
+    return 2.0 - x
+
+
 def has_gradients(*xs: Any) -> bool:
     """True for arrays that may carry gradients (PyTorch, JAX, ...): shortcuts whose derivative differs go."""
     return _differentiable(*xs) is not None

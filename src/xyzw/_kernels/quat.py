@@ -124,18 +124,19 @@ def sandwich(q: Q, p: V) -> V:
 
 
 def to_matrix(q: Q) -> tuple[Any, ...]:
-    """The rotation matrix of q/‖q‖ for any non-zero q (row-major 9-tuple).
+    """The rotation matrix of q/‖q‖ for a q unit to 1e-7 (row-major 9-tuple): stored rotations.
 
     Written homogeneously, diagonal (w² + x² − y² − z²)/‖q‖² and off-diagonal
     2(xy − wz)/‖q‖², so it is exact for quaternions that are unit only to
     rounding (float32 storage evaluated in float64 above all), and it rounds
-    less than 1 − 2(y² + z²) (measured in docs/precision.md).
+    less than 1 − 2(y² + z²) (measured in docs/precision.md). 1/‖q‖² is taken
+    as 2 − ‖q‖², off by δ² for ‖q‖² = 1 + δ: no division in the loop.
     """
     w, x, y, z = q
     ww, xx, yy, zz = w * w, x * x, y * y, z * z
     xy, xz, yz = x * y, x * z, y * z
     wx, wy, wz = w * x, w * y, w * z
-    r = 1.0 / (ww + xx + yy + zz)
+    r = num.reciprocal_near_one(ww + xx + yy + zz)
     s = 2.0 * r
     return (
         (xx - yy - zz + ww) * r, s * (xy - wz), s * (xz + wy),

@@ -315,3 +315,66 @@ def test_fused_path_falls_back_when_it_cannot_compile(monkeypatch, tmp_path):
     r = xw.Rotation.from_quat_wxyz(q)  # falls back to the component path
     np.testing.assert_allclose(np.linalg.norm(r.wxyz, axis=-1), 1, atol=1e-15)
     assert _fused.run(quat.normalize, (q,), {}) is None
+
+
+@pytest.mark.parametrize("name", sorted(KERNELS))
+def test_blocked_path_agrees_bit_for_bit_with_the_whole_array_path(name):
+    from xyzw import _lift
+
+    kernel, specs = KERNELS[name]
+    n = 2 * _lift.BLOCK + 17  # two full blocks and a short one
+    rng = np.random.default_rng(6)
+    inputs = []
+    for i, spec in enumerate(specs):
+        k = spec[0] if spec else None
+        a = rng.standard_normal((n, 1 if k is None else k if isinstance(k, int) else 4 if k == "q" else 16 if k == "aff" else 9))
+        if k == "q":
+            a /= np.linalg.norm(a, axis=-1, keepdims=True)
+        elif k == "rot":
+            a = xw.Rotation.random(n, rng=rng).as_matrix().reshape(n, 9)
+        elif k == "aff":
+            a[:, 12:] = (0.0, 0.0, 0.0, 1.0)
+        if i == 1:
+            a = a[:1]  # one value broadcast over the batch
+        inputs.append(a)
+    scalar = tuple(not s for s in specs)
+
+    def wrapped(*xs):
+        return kernel(*[x[0] if bare else x for x, bare in zip(xs, scalar, strict=True)])
+
+    with np.errstate(all="ignore"):
+        whole = wrapped(*[tuple(a[:, i] for i in range(a.shape[1])) for a in inputs])
+        flat = _lift.flatten(tuple(inputs), {}, None)
+        assert flat is not None and flat.n == n
+        blocked = _lift.run_blocked(wrapped, flat, "vec" if isinstance(whole, tuple) else "scalar", np.float64)
+    np.testing.assert_array_equal(blocked.reshape(flatten_n(whole, n).shape), flatten_n(whole, n))
+
+
+def test_blocked_public_operations_match_the_whole_array_path(monkeypatch):
+    from xyzw import _lift
+
+    n = 3 * _lift.BLOCK + 5
+    r = xw.Rotation.random(n, rng=8)
+    one = xw.Rotation.random(rng=9)
+    t = np.linspace(0.0, 1.0, n)
+    v32 = np.random.default_rng(10).standard_normal((n, 3)).astype(np.float32)
+    q32 = np.random.default_rng(11).standard_normal((n, 4)).astype(np.float32)
+
+    def results():
+        xw.set_fused(False)
+        try:
+            return [
+                r.slerp(one, t).wxyz, (one @ r).wxyz, r.apply(v32), one.apply(v32),
+                xw.Rotation.from_quat_wxyz(q32).wxyz, r.as_euler("ZXZ", frame="extrinsic").angles,
+                xw.vec.norm(v32), r.angle,
+            ]  # fmt: skip
+        finally:
+            xw.set_fused(True)
+
+    blocked = results()
+    monkeypatch.setattr(_lift, "BLOCK", 10 * n)  # the whole-array path
+    whole = results()
+    for a, b in zip(blocked, whole, strict=True):
+        assert a.dtype == b.dtype and a.shape == b.shape and not a.flags.writeable
+        np.testing.assert_array_equal(a, b)
+    assert blocked[4].dtype == np.float32 and blocked[6].dtype == np.float32  # computed in float64, rounded once

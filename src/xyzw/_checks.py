@@ -6,6 +6,7 @@ Messages name the argument, what was expected and what was found.
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 import numpy as np
@@ -26,8 +27,16 @@ def _is_foreign_array(x: Any) -> bool:
 _EPS: dict[str, float] = {"float64": 2.220446049250313e-16, "float32": 1.1920929e-07}
 
 
+_F64 = np.dtype(np.float64)
+_F32 = np.dtype(np.float32)
+
+
 def eps(dtype: Any) -> float:
     """Machine epsilon of a floating dtype (NumPy or array API)."""
+    if dtype is _F64:  # the common cases by identity: str() of a dtype costs microseconds
+        return 2.220446049250313e-16
+    if dtype is _F32:
+        return 1.1920929e-07
     # keyed by name: other libraries' dtype objects must not be compared with NumPy's
     key = str(dtype)
     e = _EPS.get(key)
@@ -93,6 +102,8 @@ def _check_trailing(shape: tuple[int, ...], name: str, trailing: tuple[int, ...]
 def check_finite(a: Any, name: str, n_trailing: int = 0) -> None:
     """Raise :class:`NonFiniteError` naming the batch indices where ``a`` holds NaN or inf."""
     if isinstance(a, np.ndarray):
+        if a.size <= 16 and a.dtype.kind == "f" and math.isfinite(sum(a.ravel().tolist())):
+            return  # a single value: NaN and inf poison the sum of Python floats (an overflow only sends it on)
         if a.size > 64 and a.dtype.kind == "f":
             with np.errstate(all="ignore"):
                 if np.isfinite(np.add.reduce(a, axis=None)):  # one pass, no temporary: NaN and inf poison the sum

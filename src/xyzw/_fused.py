@@ -149,49 +149,13 @@ def run(kernel: Any, arrays: tuple[Any, ...], params: dict[str, Any], matrix: tu
     when the fused path does not apply (disabled, numba missing, small or non-NumPy batch)."""
     if not _state["enabled"] or not available():
         return None
-    dyn = {k: v for k, v in params.items() if isinstance(v, np.ndarray) and v.ndim >= 1}
-    static = {k: v for k, v in params.items() if k not in dyn}
-    inputs: list[Any] = []
-    widths: list[int] = []
-    bare: list[bool] = []
-    shapes = []
-    for i, a in enumerate(arrays):
-        if not isinstance(a, np.ndarray) or a.dtype.kind != "f":
-            return None
-        is_mat = bool(matrix[i]) if matrix is not None else False
-        batch = a.shape[:-2] if is_mat else a.shape[:-1]
-        width = a.shape[-1] * (a.shape[-1] if is_mat else 1)
-        shapes.append(batch)
-        inputs.append(a.reshape(*batch, width))
-        widths.append(width)
-        bare.append(False)
-    for v in dyn.values():
-        if v.dtype.kind != "f":
-            return None
-        shapes.append(v.shape)
-        inputs.append(v[..., None])
-        widths.append(1)
-        bare.append(True)
-    try:
-        shape = np.broadcast_shapes(*shapes)
-    except ValueError:
+    from ._lift import flatten
+
+    fb = flatten(arrays, params, matrix)
+    if fb is None or fb.n < _state["min"]:
         return None
-    n = int(np.prod(shape)) if shape else 1
-    if n < _state["min"]:
-        return None
-    flat, strides = [], []
-    for x, sh in zip(inputs, shapes, strict=True):
-        if tuple(sh) == tuple(shape):
-            flat.append(np.ascontiguousarray(x.reshape(n, x.shape[-1]), dtype=np.float64))
-            strides.append(1)
-        elif int(np.prod(sh)) == 1:
-            flat.append(np.ascontiguousarray(x.reshape(1, x.shape[-1]), dtype=np.float64))
-            strides.append(0)
-        else:
-            return None  # partial broadcasting: the component path handles it
-    for s in static.values():
-        if not isinstance(s, (bool, int, float, tuple, str, type(None))):
-            return None
+    n, shape, dyn, static, widths, bare, strides = fb.n, fb.shape, fb.dyn, fb.static, fb.widths, fb.bare, fb.strides
+    flat = [np.ascontiguousarray(x, dtype=np.float64) for x in fb.inputs]
     sig = (_key(kernel, tuple(widths), tuple(bare), static, tuple(dyn)), tuple(strides))
     if sig in _unfusable:
         return None

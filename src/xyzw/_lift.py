@@ -97,3 +97,104 @@ def join_bool(c: Any, like: Any) -> Any:
         return np.asarray(c, dtype=bool)
     xp = num.namespace(like)
     return xp.asarray(c, dtype=xp.bool)
+
+
+class Flat:
+    """A batch call flattened to one batch axis: what the fused loops and the blocked path iterate over.
+
+    ``inputs[i]`` is ``(n, width)`` (stride 1) or ``(1, width)`` (stride 0, one
+    value broadcast over the batch); array parameters (``dyn``) follow the
+    arrays as width-1 inputs.
+    """
+
+    __slots__ = ("bare", "dyn", "inputs", "n", "shape", "static", "strides", "widths")
+
+    def __init__(self, inputs: list[Any], widths: list[int], bare: list[bool], strides: list[int],
+                 shape: tuple[int, ...], dyn: dict[str, Any], static: dict[str, Any]) -> None:  # fmt: skip
+        self.inputs, self.widths, self.bare, self.strides = inputs, widths, bare, strides
+        self.shape, self.dyn, self.static = shape, dyn, static
+        self.n = int(np.prod(shape)) if shape else 1
+
+
+def flatten(arrays: tuple[Any, ...], params: dict[str, Any], matrix: tuple[bool, ...] | None) -> Flat | None:
+    """NumPy floating inputs broadcast to one flat batch, or None when they do not flatten
+    (another array library, partial broadcasting, a parameter that is an object)."""
+    dyn = {k: v for k, v in params.items() if isinstance(v, np.ndarray) and v.ndim >= 1}
+    static = {k: v for k, v in params.items() if k not in dyn}
+    for s in static.values():
+        if not isinstance(s, (bool, int, float, tuple, str, type(None))):
+            return None
+    raw: list[Any] = []
+    widths: list[int] = []
+    bare: list[bool] = []
+    shapes = []
+    for i, a in enumerate(arrays):
+        if type(a) is not np.ndarray or a.dtype.kind != "f":
+            return None
+        is_mat = bool(matrix[i]) if matrix is not None else False
+        batch = a.shape[:-2] if is_mat else a.shape[:-1]
+        width = a.shape[-1] * (a.shape[-1] if is_mat else 1)
+        shapes.append(batch)
+        raw.append(a.reshape(*batch, width))
+        widths.append(width)
+        bare.append(False)
+    for v in dyn.values():
+        if v.dtype.kind != "f":
+            return None
+        shapes.append(v.shape)
+        raw.append(v[..., None])
+        widths.append(1)
+        bare.append(True)
+    try:
+        shape = tuple(np.broadcast_shapes(*shapes))
+    except ValueError:
+        return None
+    n = int(np.prod(shape)) if shape else 1
+    inputs, strides = [], []
+    for x, sh in zip(raw, shapes, strict=True):
+        if tuple(sh) == shape:
+            inputs.append(x.reshape(n, x.shape[-1]))
+            strides.append(1)
+        elif int(np.prod(sh)) == 1:
+            inputs.append(x.reshape(1, x.shape[-1]))
+            strides.append(0)
+        else:
+            return None  # partial broadcasting: the whole-array component path handles it
+    return Flat(inputs, widths, bare, strides, shape, dyn, static)
+
+
+BLOCK = 8192
+
+
+def run_blocked(kernel: Any, flat: Flat, out: str, dtype: Any) -> Any:
+    """The kernel over a large NumPy batch, ``BLOCK`` elements at a time.
+
+    Each block's components are copied into contiguous float64 rows, so the
+    kernel's temporaries stay in cache instead of making one pass over main
+    memory per arithmetic operation; the numbers are those of the whole-array
+    path (every operation is elementwise). Returns ``(n, k)``, or ``(n,)`` for
+    ``out="scalar"``, in ``dtype``.
+    """
+    n = flat.n
+    names = list(flat.dyn)
+    n_pos = len(flat.inputs) - len(names)
+    fixed: list[Any] = [None if s else tuple(float(c) for c in x[0]) for x, s in zip(flat.inputs, flat.strides, strict=True)]
+    result: Any = None
+    for start in range(0, n, BLOCK):
+        stop = min(start + BLOCK, n)
+        comps = []
+        for x, f in zip(flat.inputs, fixed, strict=True):
+            comps.append(f if f is not None else tuple(np.array(x[start:stop].T, dtype=np.float64)))
+        pos = comps[:n_pos]
+        kw = {k: c[0] for k, c in zip(names, comps[n_pos:], strict=True)}
+        res = kernel(*pos, **flat.static, **kw)
+        if result is None:
+            k = None if out == "scalar" else len(res)
+            result = np.empty((n,) if k is None else (n, k), dtype=dtype)
+        block = result[start:stop]
+        if out == "scalar":
+            block[...] = res
+        else:
+            for i, c in enumerate(res):
+                block[:, i] = c
+    return result

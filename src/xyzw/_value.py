@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import struct
 from typing import Any
 
 import numpy as np
@@ -26,9 +27,19 @@ class Frozen:
             object.__setattr__(self, k, v)
 
 
+def slot_setters(cls: type, *names: str) -> tuple[Any, ...]:
+    """The setters of ``cls``'s slots ``names``: building a value by them skips Frozen's ``__setattr__``
+    (the scalar path makes one value per operation)."""
+    found = []
+    for name in names:
+        owner = next(k for k in cls.__mro__ if name in vars(k))
+        found.append(vars(owner)[name].__set__)
+    return tuple(found)
+
+
 def readonly(a: Any) -> Any:
     """Mark a NumPy result read-only (other array libraries have no such flag)."""
-    if isinstance(a, np.ndarray):
+    if isinstance(a, np.ndarray) and not isinstance(a.base, bytes):  # over bytes (see packed): read-only already
         a.flags.writeable = False
     return a
 
@@ -51,6 +62,22 @@ def wider(*arrays: Any) -> Any:
 
 from ._fused import _state as _fused_state  # noqa: E402 - read on every call, so cheap to reach
 
+_F64 = np.dtype(np.float64)
+_NDARRAY = np.ndarray
+_PACKERS: dict[int, Any] = {}
+
+
+def _packer(k: int) -> Any:
+    p = _PACKERS.get(k)
+    if p is None:
+        p = _PACKERS[k] = struct.Struct(f"{k}d").pack
+    return p
+
+
+def packed(values: Any, shape: tuple[int, ...]) -> Any:
+    """Python floats -> a read-only float64 array of ``shape`` (over an immutable buffer)."""
+    return _NDARRAY(shape, _F64, _packer(len(values))(*values))
+
 
 def call(kernel: Any, *arrays: Any, out: str = "vec", trailing: tuple[int, ...] | None = None,
          matrix: tuple[bool, ...] | None = None, traced: bool = False, **params: Any) -> Any:  # fmt: skip
@@ -64,22 +91,54 @@ def call(kernel: Any, *arrays: Any, out: str = "vec", trailing: tuple[int, ...] 
     plain-Python function: worth it for long kernels (the 4x4 inverse), not
     for short ones, where looking it up costs more than it saves.
     """
+    if out != "bool":
+        # one float64 NumPy value: the kernel on Python floats, the result packed straight into a
+        # read-only array (an array over an immutable buffer is the cheapest read-only array to make)
+        comps: list[Any] | None = []
+        if matrix is None:
+            for a in arrays:
+                if type(a) is _NDARRAY and a.ndim == 1 and a.dtype is _F64:
+                    comps.append(tuple(a.tolist()))  # type: ignore[union-attr]
+                else:
+                    comps = None
+                    break
+        else:
+            for a, is_matrix in zip(arrays, matrix, strict=True):
+                if type(a) is _NDARRAY and a.ndim == 1 + is_matrix and a.dtype is _F64:
+                    comps.append(tuple(a.ravel().tolist() if is_matrix else a.tolist()))  # type: ignore[union-attr]
+                else:
+                    comps = None
+                    break
+        if comps is not None and params:
+            for v in params.values():
+                if isinstance(v, (_NDARRAY, np.generic)) or hasattr(v, "shape"):
+                    comps = None
+                    break
+        if comps is not None:
+            res = _scalar(kernel, comps, params) if traced else kernel(*comps, **params)
+            try:
+                if out == "scalar":
+                    return _NDARRAY((), _F64, _packer(1)(res))
+                return _NDARRAY(trailing if trailing is not None else (len(res),), _F64, _packer(len(res))(*res))
+            except (struct.error, TypeError):
+                pass  # a component that is not a number (broadcast by a parameter): the general path joins it
     like = arrays[0] if len(arrays) == 1 else wider(*arrays)
-    if out != "bool" and _fused_state["enabled"]:
-        big = False
-        for a in arrays:
-            if type(a) is np.ndarray and a.size >= _fused_state["min"]:
-                big = True
-                break
-        if big:
-            from . import _fused
+    largest = 0
+    for a in arrays:
+        if type(a) is np.ndarray and a.size > largest:
+            largest = a.size
+    if largest >= _fused_state["min"] and out != "bool" and _fused_state["enabled"]:
+        from . import _fused
 
-            fused = _fused.run(kernel, arrays, params, matrix)
-            if fused is not None:
-                res_arr = fused.astype(like.dtype, copy=False)
-                if trailing is not None:
-                    res_arr = res_arr.reshape(*res_arr.shape[:-1], *trailing)
-                return readonly(res_arr)
+        fused = _fused.run(kernel, arrays, params, matrix)
+        if fused is not None:
+            return readonly(_shaped(fused.astype(like.dtype, copy=False), trailing))
+    if largest >= 2 * _lift.BLOCK:
+        flat = _lift.flatten(arrays, params, matrix)
+        if flat is not None and flat.n >= 2 * _lift.BLOCK:
+            res_arr = _lift.run_blocked(kernel, flat, out, bool if out == "bool" else like.dtype)
+            res_arr = res_arr.reshape(*flat.shape, *res_arr.shape[1:])
+            return res_arr if out == "bool" else readonly(_shaped(res_arr, trailing))
     for a in arrays:
         if type(a) is not np.ndarray:
             from . import _dask
@@ -102,15 +161,33 @@ def call(kernel: Any, *arrays: Any, out: str = "vec", trailing: tuple[int, ...] 
     return readonly(_lift.join(res, like, trailing))
 
 
+def _shaped(a: Any, trailing: tuple[int, ...] | None) -> Any:
+    """``(..., k)`` -> ``(..., *trailing)``."""
+    return a if trailing is None else a.reshape(*a.shape[:-1], *trailing)
+
+
+_traced_fns: dict[Any, Any] = {}
+
+
 def _scalar(kernel: Any, comps: list[Any], params: dict[str, Any]) -> Any:
-    """A single value: the kernel as one traced plain-Python function of floats, when it traces."""
+    """A single value: the kernel as one traced plain-Python function of floats, when it traces.
+
+    ``kernel`` is a module-level function (its traced form is cached by identity).
+    """
     from ._fused import scalar_function
 
+    widths = tuple(len(c) for c in comps)
+    if all(not isinstance(v, float) for v in params.values()):
+        key = (kernel, widths, tuple(params.items()))
+        fn = _traced_fns.get(key, False)
+        if fn is False:
+            fn = _traced_fns[key] = scalar_function(kernel, widths, (False,) * len(comps), params, ())
+        if fn is None:
+            return kernel(*comps, **params)
+        return fn(*comps[0]) if len(comps) == 1 else fn(*(x for c in comps for x in c))
     dyn = {k: float(v) for k, v in params.items() if isinstance(v, (float, np.floating)) and not isinstance(v, bool)}
     static = {k: v for k, v in params.items() if k not in dyn}
-    fn = scalar_function(
-        kernel, tuple(len(c) for c in comps) + (1,) * len(dyn), (False,) * len(comps) + (True,) * len(dyn), static, tuple(dyn)
-    )
+    fn = scalar_function(kernel, widths + (1,) * len(dyn), (False,) * len(comps) + (True,) * len(dyn), static, tuple(dyn))
     if fn is None:
         return kernel(*comps, **params)
     return fn(*(x for c in comps for x in c), *dyn.values())

@@ -22,6 +22,7 @@ array([0., 0., 5.])
 from __future__ import annotations
 
 import math
+import struct
 from typing import Any
 
 import numpy as np
@@ -32,7 +33,7 @@ from ._kernels import mat as _mat
 from ._kernels import num
 from ._kernels import projection as _proj
 from ._kernels import vec as _vec
-from ._value import Frozen, call, readonly
+from ._value import Frozen, call, packed, readonly
 from .errors import DegenerateInputError, ShapeError, XyzwError, format_indices
 from .transform import Transform, TransformKind
 from .vector import Point, Vector
@@ -192,6 +193,9 @@ class Camera(Frozen):
         return readonly(near_pts), readonly(call(_vec.normalize, mid - near_pts))
 
 
+_DEPTH_RANGES = {(-1.0, 1.0): (-1.0, 1.0), (0.0, 1.0): (0.0, 1.0), (1.0, 0.0): (1.0, 0.0)}
+
+
 class Projection(Frozen):
     """A projection matrix with the conventions it was built for.
 
@@ -210,7 +214,13 @@ class Projection(Frozen):
     @classmethod
     def _make(cls, m: Any, forward: str, depth_range: tuple[float, float], near: Any, far: Any, kind: str, like: Any = None) -> Projection:
         # NumPy float64 unless a parameter came as another library's array (then its namespace, dtype and graph)
-        matrix = np.array(m, dtype=float).reshape(4, 4) if like is None else _lift.join(m, like, (4, 4))
+        if like is not None:
+            matrix = _lift.join(m, like, (4, 4))
+        else:
+            try:
+                matrix = packed(m, (4, 4))
+            except (struct.error, TypeError):
+                matrix = np.array(m, dtype=float).reshape(4, 4)
         obj = object.__new__(cls)
         obj._init(matrix=readonly(matrix), forward=forward, depth_range=depth_range, near=near, far=far, kind=kind)
         return obj
@@ -218,7 +228,9 @@ class Projection(Frozen):
     @staticmethod
     def _arg(value: Any) -> Any:
         """A parameter for the kernel: another library's 0-d array as it is (for gradients), else a float."""
-        if type(value) is float or type(value) is int or not _checks._is_foreign_array(value):
+        if type(value) is float:
+            return value
+        if type(value) is int or not _checks._is_foreign_array(value):
             return float(value)
         return _checks.float_array(value, "parameter", finite=False)
 
@@ -228,6 +240,8 @@ class Projection(Frozen):
 
     @staticmethod
     def _depth(depth_range: Any) -> tuple[float, float]:
+        if type(depth_range) is tuple and depth_range in _DEPTH_RANGES:
+            return _DEPTH_RANGES[depth_range]
         try:
             d0, d1 = (float(v) for v in depth_range)
         except (TypeError, ValueError):
@@ -239,6 +253,8 @@ class Projection(Frozen):
     @staticmethod
     def _finite(name: str, value: Any, *, allow_inf: bool = False) -> Any:
         """The parameter as a float, checked; ``None`` for a traced (lazy) one, which cannot be checked."""
+        if type(value) is float and value - value == 0.0:  # finite (inf - inf and NaN are NaN)
+            return value
         if type(value) is not float and type(value) is not int and _checks._is_foreign_array(value):
             a = _checks.float_array(value, name, finite=False)
             if a.ndim != 0:
@@ -269,7 +285,7 @@ class Projection(Frozen):
         if a is not None and a <= 0:
             raise ValueError(f"perspective: `aspect` must be > 0, got {a}")
         cls._finite("near", near)
-        fk, ak, nk = (cls._arg(v) for v in (fov_y, aspect, near))
+        fk, ak, nk = cls._arg(fov_y), cls._arg(aspect), cls._arg(near)
         top = nk * num.tan(fk / 2)
         return cls.frustum(-top * ak, top * ak, -top, top, nk, far, forward=forward, depth_range=depth_range)
 
@@ -278,7 +294,7 @@ class Projection(Frozen):
         """A general (possibly off-centre) perspective frustum; l, r, b, t on the near plane."""
         s = _forward_sign(forward)
         d0, d1 = cls._depth(depth_range)
-        l, r, b, t = (cls._finite(k, v) for k, v in (("left", left), ("right", right), ("bottom", bottom), ("top", top)))
+        l, r, b, t = cls._finite("left", left), cls._finite("right", right), cls._finite("bottom", bottom), cls._finite("top", top)
         n = cls._finite("near", near)
         f = cls._finite("far", far, allow_inf=True)
         if n is not None and n <= 0:
@@ -289,7 +305,8 @@ class Projection(Frozen):
             raise ValueError(f"perspective: `near` and `far` must differ, got {n} and {f}")
         if None not in (l, r, b, t) and (r == l or t == b):
             raise ValueError(f"frustum: `left` ≠ `right` and `bottom` ≠ `top` required, got {l}, {r}, {b}, {t}")
-        lk, rk, bk, tk, nk, fk = (cls._arg(v) for v in (left, right, bottom, top, near, far))
+        arg = cls._arg
+        lk, rk, bk, tk, nk, fk = arg(left), arg(right), arg(bottom), arg(top), arg(near), arg(far)
         args = (lk, rk, bk, tk, nk, fk)
         infinite = f is not None and math.isinf(f)  # far = inf must be a number, not a traced array
         m = _proj.frustum(lk, rk, bk, tk, nk, fk, s, d0, d1, infinite)

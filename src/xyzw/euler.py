@@ -31,10 +31,14 @@ from .rotation import Rotation
 
 _AXES = {"X": 0, "Y": 1, "Z": 2}
 FRAMES = ("intrinsic", "extrinsic")
+_PARSED: dict[str, tuple[str, tuple[int, int, int]]] = {}  # valid sequences as given (at most 2 x 12 x 8 spellings)
 
 
 def parse_seq(seq: Any) -> tuple[str, tuple[int, int, int]]:
     """A validated, upper-cased sequence and its axis indices."""
+    known = _PARSED.get(seq) if type(seq) is str else None
+    if known is not None:
+        return known
     if not isinstance(seq, str):
         raise TypeError(f"`seq` must be a string such as 'XYZ' or 'ZYZ', got {type(seq).__name__}")
     s = seq.upper()
@@ -42,7 +46,8 @@ def parse_seq(seq: Any) -> tuple[str, tuple[int, int, int]]:
         raise ValueError(f"Expected `seq` to be 3 axes from 'x', 'y', 'z' (any case), got {seq!r}")
     if s[0] == s[1] or s[1] == s[2]:
         raise ValueError(f"Expected consecutive axes of `seq` to be different, got {seq!r}")
-    return s, (_AXES[s[0]], _AXES[s[1]], _AXES[s[2]])
+    parsed = _PARSED[seq] = s, (_AXES[s[0]], _AXES[s[1]], _AXES[s[2]])
+    return parsed
 
 
 def parse_frame(frame: Any) -> str:

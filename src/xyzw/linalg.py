@@ -25,7 +25,7 @@ import numpy as np
 from . import _checks, _lift
 from ._kernels import mat as _mat
 from ._kernels import num
-from ._value import call, readonly
+from ._value import call, packed, readonly
 from .errors import ShapeError, SingularMatrixError, format_indices
 
 __all__ = [
@@ -129,6 +129,12 @@ def inverse(m: Any, *, name: str = "m") -> Any:
 
 def checked_inverse(a: Any, name: str) -> Any:
     n = a.shape[-1]
+    if a.ndim == 2 and type(a) is np.ndarray and a.dtype == np.float64:
+        # a single matrix: the checks on Python floats (the batch path below makes a dozen small arrays)
+        vals = call(_mat.inverse_checked, a, matrix=(True,), traced=True, n=n).tolist()
+        cond = vals[n * n + 1]
+        if cond <= 1.0 / (n * _checks.eps(a.dtype)):
+            return packed([v + 0.0 for v in vals[: n * n]], (n, n))  # no -0.0 from the cofactor signs
     inv, d, cond = _inverse_unchecked(a)
     limit = 1.0 / (n * _checks.eps(a.dtype))
     bad = ~(cond <= limit)

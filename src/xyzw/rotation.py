@@ -18,7 +18,7 @@ from . import _checks, _lift, linalg
 from ._kernels import mat as _mat
 from ._kernels import num
 from ._kernels import quat as _q
-from ._value import Frozen, array_repr, call, readonly, wider
+from ._value import Frozen, array_repr, call, readonly, slot_setters, wider
 from .errors import DegenerateInputError, FrameMismatchError, NotARotationError, ShapeError, format_indices
 from .vector import Point, Vector
 
@@ -78,11 +78,10 @@ class Rotation(Frozen):
 
     @classmethod
     def _trusted(cls, wxyz: Any, to: str | None = None, frm: str | None = None) -> Rotation:
-        obj = object.__new__(cls)
-        setattr_ = object.__setattr__
-        setattr_(obj, "wxyz", readonly(wxyz))
-        setattr_(obj, "to", to)
-        setattr_(obj, "frm", frm)
+        obj = _new(cls)
+        _set_wxyz(obj, readonly(wxyz))
+        _set_to(obj, to)
+        _set_frm(obj, frm)
         return obj
 
     # --- constructors ----------------------------------------------------------
@@ -306,17 +305,17 @@ class Rotation(Frozen):
 
     # --- algebra ------------------------------------------------------------------
     def __matmul__(self, other: Any) -> Any:
-        from .transform import Transform
-
         if isinstance(other, Rotation):
             return self.compose(other)
-        if isinstance(other, Transform):
-            return self.as_transform() @ other
         if isinstance(other, (Vector, Point)):
             if other.frame is not None and self.frm is not None and other.frame != self.frm:
                 raise FrameMismatchError(f"cannot apply R_{self.to}_{self.frm} to a {type(other).__name__} in frame {other.frame!r}")
             frame = self.to if (other.frame is not None or self.frm is not None) else None
             return type(other)._trusted(self._rotate(other.array), frame)
+        from .transform import Transform
+
+        if isinstance(other, Transform):
+            return self.as_transform() @ other
         if isinstance(other, (np.ndarray, list, tuple)) or hasattr(other, "__array_namespace__"):
             return self.apply(other)
         return NotImplemented
@@ -428,6 +427,10 @@ class Rotation(Frozen):
         """True when every element is within ``atol`` radians of ``other`` (default 1e-8, float32 3e-4)."""
         _checks.require_concrete(self.wxyz, "allclose")
         return bool(np.all(_checks.to_numpy(self.isclose(other, atol))))
+
+
+_new = object.__new__
+_set_wxyz, _set_to, _set_frm = slot_setters(Rotation, "wxyz", "to", "frm")
 
 
 def _nonzero(v: Any, message: str) -> None:

@@ -17,7 +17,7 @@ Vector([0., 1., 0.])
 from __future__ import annotations
 
 import enum
-from typing import TYPE_CHECKING, Any, NamedTuple
+from typing import Any, NamedTuple
 
 import numpy as np
 
@@ -25,12 +25,10 @@ from . import _checks, _lift, linalg
 from ._kernels import affine as _aff
 from ._kernels import mat as _mat
 from ._kernels import num
-from ._value import Frozen, array_repr, call, readonly, wider
+from ._value import Frozen, array_repr, call, readonly, slot_setters, wider
 from .errors import FrameMismatchError, NotARotationError, ShapeError, SingularMatrixError, XyzwError, format_indices
+from .rotation import Rotation
 from .vector import Homogeneous, Normal, Point, Vector
-
-if TYPE_CHECKING:
-    from .rotation import Rotation
 
 
 class TransformKind(enum.Enum):
@@ -164,12 +162,11 @@ class Transform(Frozen):
 
     @classmethod
     def _trusted(cls, matrix: Any, kind: TransformKind, to: str | None = None, frm: str | None = None) -> Transform:
-        obj = object.__new__(cls)
-        setattr_ = object.__setattr__
-        setattr_(obj, "matrix", readonly(matrix))
-        setattr_(obj, "kind", kind)
-        setattr_(obj, "to", to)
-        setattr_(obj, "frm", frm)
+        obj = _new(cls)
+        _set_matrix(obj, readonly(matrix))
+        _set_kind(obj, kind)
+        _set_to(obj, to)
+        _set_frm(obj, frm)
         return obj
 
     @classmethod
@@ -227,8 +224,6 @@ class Transform(Frozen):
     @classmethod
     def from_rotation(cls, rotation: Any) -> Transform:
         """The rotation ``R`` (a :class:`Rotation` or a ``(..., 3, 3)`` rotation matrix)."""
-        from .rotation import Rotation
-
         if isinstance(rotation, Rotation):
             m = rotation.as_matrix()
         else:
@@ -376,8 +371,6 @@ class Transform(Frozen):
 
     # --- algebra ------------------------------------------------------------
     def __matmul__(self, other: Any) -> Any:
-        from .rotation import Rotation
-
         if isinstance(other, Rotation):
             other = Transform.from_rotation(other).with_frames(other.to, other.frm)
         if isinstance(other, Transform):
@@ -503,8 +496,6 @@ class Transform(Frozen):
         determinant is returned as a negative x scale so the rotation is
         proper. A singular linear part raises :class:`SingularMatrixError`.
         """
-        from .rotation import Rotation
-
         lin = self.linear
         h = _checks.host(lin)
         if h is not None:
@@ -538,6 +529,10 @@ class Transform(Frozen):
         tol = atol if atol is not None else (1e-5 if _checks.is_float32(self.matrix) else 1e-12)
         _checks.require_concrete(self.matrix, "allclose")
         return bool(np.allclose(_checks.to_numpy(self.matrix), _checks.to_numpy(other.matrix), rtol=0, atol=tol))
+
+
+_new = object.__new__
+_set_matrix, _set_kind, _set_to, _set_frm = slot_setters(Transform, "matrix", "kind", "to", "frm")
 
 
 def _apply_normal(m: Any, n: Any) -> Any:

@@ -25,7 +25,7 @@ import numpy as np
 from . import _checks
 from ._kernels import num
 from ._kernels import vec as _vec
-from ._value import Frozen, array_repr, call, join_frames, readonly
+from ._value import Frozen, array_repr, call, join_frames, readonly, slot_setters
 from .errors import DegenerateInputError, PointAtInfinityError, format_indices
 
 T = TypeVar("T", bound="_Triple")
@@ -64,9 +64,9 @@ class _Triple(Frozen):
 
     @classmethod
     def _trusted(cls: type[T], array: Any, frame: str | None = None) -> T:
-        obj = object.__new__(cls)
-        object.__setattr__(obj, "array", array)
-        object.__setattr__(obj, "frame", frame)
+        obj = _new(cls)
+        _set_array(obj, array)
+        _set_frame(obj, frame)
         return obj
 
     @property
@@ -119,6 +119,10 @@ class _Triple(Frozen):
         """True when every component agrees within ``atol`` (default: 1e-12 float64, 1e-5 float32)."""
         tol = atol if atol is not None else (1e-5 if _checks.is_float32(self.array) else 1e-12)
         return bool(np.allclose(_checks.to_numpy(self.array), _checks.to_numpy(other.array), rtol=0, atol=tol))
+
+
+_new = object.__new__
+_set_array, _set_frame = slot_setters(_Triple, "array", "frame")
 
 
 def _scalar(s: Any) -> Any:
@@ -287,8 +291,8 @@ class Homogeneous(Frozen):
 
     @classmethod
     def _trusted(cls, array: Any) -> Homogeneous:
-        obj = object.__new__(cls)
-        obj._init(array=array)
+        obj = _new(cls)
+        _set_h_array(obj, array)
         return obj
 
     @property
@@ -326,6 +330,9 @@ class Homogeneous(Frozen):
 
     def __repr__(self) -> str:
         return array_repr("Homogeneous", self.array)
+
+
+(_set_h_array,) = slot_setters(Homogeneous, "array")
 
 
 def _append_w(a: Any, w: float) -> Any:

@@ -57,8 +57,11 @@ def _flattener(leaves: tuple[str, ...], static: tuple[str, ...]) -> Any:
 def _unflattener(cls: Any, leaves: tuple[str, ...], static: tuple[str, ...]) -> Any:
     def unflatten(aux: tuple[Any, ...], children: Any) -> Any:
         obj = object.__new__(cls)
+        lazy = hasattr(cls, "_c")  # the array is the slot "_a"; "_c" holds a single value's floats (none here)
         for f, v in zip(leaves, children, strict=True):
-            object.__setattr__(obj, f, v)
+            object.__setattr__(obj, "_a" if lazy else f, v)
+        if lazy:
+            object.__setattr__(obj, "_c", None)
         for f, v in zip(static, aux, strict=True):
             object.__setattr__(obj, f, v)
         return obj

@@ -79,6 +79,57 @@ def packed(values: Any, shape: tuple[int, ...]) -> Any:
     return _NDARRAY(shape, _F64, _packer(len(values))(*values))
 
 
+def single_components(a: Any, shape: tuple[int, ...]) -> tuple[float, ...] | None:
+    """The Python floats (row-major) of one float64 NumPy value of ``shape`` (batch shape ``()``), else None."""
+    if type(a) is _NDARRAY and a.shape == shape and a.dtype is _F64:
+        return tuple(a.ravel().tolist() if len(shape) == 2 else a.tolist())
+    return None
+
+
+def _is_array(p: Any) -> bool:
+    return isinstance(p, (_NDARRAY, np.generic)) or hasattr(p, "shape")
+
+
+def apply(kernel: Any, *values: Any, out: str = "vec", trailing: tuple[int, ...] | None = None,
+          matrix: tuple[bool, ...] | None = None, as_array: bool = False, **params: Any) -> Any:  # fmt: skip
+    """:func:`call` on xyzw values rather than arrays (each has ``_c`` and ``_arr``).
+
+    Single float64 values carry their components as Python floats (``_c``):
+    then the kernel runs on them directly and a ``"vec"`` result comes back
+    as the tuple of floats, which the caller's ``_trusted`` keeps as the new
+    value's components — no NumPy array is made per operation (``as_array``
+    asks for the read-only array of shape ``trailing`` instead). Otherwise
+    this is ``call`` on the values' arrays (``trailing`` and ``matrix`` as there).
+    """
+    n = len(values)
+    comps: tuple[Any, ...] | None
+    if n == 1:
+        c = values[0]._c
+        comps = None if c is None else (c,)
+    elif n == 2:
+        c, d = values[0]._c, values[1]._c
+        comps = None if c is None or d is None else (c, d)
+    else:
+        comps = tuple(v._c for v in values)
+        if None in comps:
+            comps = None
+    if comps is not None and out != "bool" and (not params or not any(_is_array(p) for p in params.values())):
+        res = kernel(*comps, **params)
+        if out == "vec":
+            if not as_array:
+                return res
+            try:
+                return _NDARRAY(trailing or (len(res),), _F64, _packer(len(res))(*res))
+            except (struct.error, TypeError):
+                pass
+        else:
+            try:
+                return _NDARRAY((), _F64, _packer(1)(res))
+            except (struct.error, TypeError):
+                pass
+    return call(kernel, *(v._arr for v in values), out=out, trailing=trailing, matrix=matrix, **params)
+
+
 def call(kernel: Any, *arrays: Any, out: str = "vec", trailing: tuple[int, ...] | None = None,
          matrix: tuple[bool, ...] | None = None, traced: bool = False, **params: Any) -> Any:  # fmt: skip
     """Run ``kernel`` on the components of ``arrays`` and join the result.

@@ -18,7 +18,7 @@ from . import _checks, _lift, linalg
 from ._kernels import mat as _mat
 from ._kernels import num
 from ._kernels import quat as _q
-from ._value import Frozen, array_repr, call, readonly, slot_setters, wider
+from ._value import Frozen, apply, array_repr, call, packed, readonly, single_components, slot_setters, wider
 from .errors import DegenerateInputError, FrameMismatchError, NotARotationError, ShapeError, format_indices
 from .vector import Point, Vector
 
@@ -65,8 +65,11 @@ class Rotation(Frozen):
     the quaternion order is always in the name.
     """
 
-    __slots__ = ("frm", "to", "wxyz")
-    wxyz: Any
+    # a single float64 rotation keeps its quaternion as Python floats (``_c``) and makes
+    # the array (``_a``) only when asked: the scalar path makes no array per operation
+    __slots__ = ("_a", "_c", "frm", "to")
+    _a: Any
+    _c: tuple[float, float, float, float] | None
     to: str | None
     frm: str | None
 
@@ -78,11 +81,28 @@ class Rotation(Frozen):
 
     @classmethod
     def _trusted(cls, wxyz: Any, to: str | None = None, frm: str | None = None) -> Rotation:
+        """From trusted unit quaternions ``(..., 4)`` or, for one float64 rotation, a tuple of its floats."""
         obj = _new(cls)
-        _set_wxyz(obj, readonly(wxyz))
+        if type(wxyz) is tuple:
+            _set_a(obj, None)
+            _set_c(obj, wxyz)
+        else:
+            _set_a(obj, readonly(wxyz))
+            _set_c(obj, single_components(wxyz, (4,)))
         _set_to(obj, to)
         _set_frm(obj, frm)
         return obj
+
+    @property
+    def wxyz(self) -> Any:
+        """The unit quaternions ``(*shape, 4)`` in (w, x, y, z) order (read-only)."""
+        a = self._a
+        if a is None:
+            a = packed(self._c, (4,))
+            _set_a(self, a)
+        return a
+
+    _arr = wxyz
 
     # --- constructors ----------------------------------------------------------
     @classmethod
@@ -242,7 +262,7 @@ class Rotation(Frozen):
 
     def as_matrix(self) -> Any:
         """Rotation matrices ``(..., 3, 3)``."""
-        return call(_q.to_matrix, self.wxyz, trailing=(3, 3))
+        return apply(_q.to_matrix, self, trailing=(3, 3), as_array=True)
 
     def as_transform(self) -> Transform:
         from .transform import Transform
@@ -268,11 +288,11 @@ class Rotation(Frozen):
     # --- batch ------------------------------------------------------------------
     @property
     def shape(self) -> tuple[int, ...]:
-        return tuple(self.wxyz.shape[:-1])
+        return () if self._c is not None else tuple(self.wxyz.shape[:-1])
 
     @property
     def dtype(self) -> Any:
-        return self.wxyz.dtype
+        return _F64 if self._c is not None else self.wxyz.dtype
 
     def __len__(self) -> int:
         if not self.shape:
@@ -311,6 +331,8 @@ class Rotation(Frozen):
             if other.frame is not None and self.frm is not None and other.frame != self.frm:
                 raise FrameMismatchError(f"cannot apply R_{self.to}_{self.frm} to a {type(other).__name__} in frame {other.frame!r}")
             frame = self.to if (other.frame is not None or self.frm is not None) else None
+            if self._c is not None and other._c is not None:
+                return type(other)._trusted(apply(_q.rotate, self, other), frame)
             return type(other)._trusted(self._rotate(other.array), frame)
         from .transform import Transform
 
@@ -324,9 +346,9 @@ class Rotation(Frozen):
         """``self @ other``: apply ``other`` first (renormalised, so long chains do not drift)."""
         if self.frm is not None and other.to is not None and self.frm != other.to:
             raise FrameMismatchError(f"cannot compose R_{self.to}_{self.frm} @ R_{other.to}_{other.frm}: {self.frm!r} != {other.to!r}")
-        if self.wxyz.shape != other.wxyz.shape:
+        if (self._c is None or other._c is None) and self.wxyz.shape != other.wxyz.shape:
             _checks.broadcast_batch(left=self.shape, right=other.shape)
-        return Rotation._trusted(call(_compose, self.wxyz, other.wxyz), self.to, other.frm)
+        return Rotation._trusted(apply(_compose, self, other), self.to, other.frm)
 
     def _rotate(self, v: Any) -> Any:
         if self.wxyz.ndim > 1 or v.ndim > 1:
@@ -342,12 +364,12 @@ class Rotation(Frozen):
 
     def inverse(self) -> Rotation:
         """R⁻¹ = q* (a unit quaternion's inverse is its conjugate; the matrix's is its transpose)."""
-        return Rotation._trusted(call(_q.conj, self.wxyz), self.frm, self.to)
+        return Rotation._trusted(apply(_q.conj, self), self.frm, self.to)
 
     @property
     def angle(self) -> Any:
         """The rotation angle in [0, π]."""
-        return call(_q.angle, self.wxyz, out="scalar")
+        return apply(_q.angle, self, out="scalar")
 
     @property
     def axis(self) -> Any:
@@ -356,7 +378,7 @@ class Rotation(Frozen):
 
     def angle_to(self, other: Rotation) -> Any:
         """The angle in [0, π] of the rotation taking ``self`` to ``other`` (q ≡ −q)."""
-        return call(_q.angle_between, self.wxyz, other.wxyz, out="scalar")
+        return apply(_q.angle_between, self, other, out="scalar")
 
     def difference(self, other: Rotation) -> Rotation:
         """The d with ``d @ self == other``: ``other @ self.inverse()`` (the course's d = b a⁻¹)."""
@@ -364,7 +386,7 @@ class Rotation(Frozen):
 
     def power(self, t: Any) -> Rotation:
         """R^t: the fraction t of the rotation along the shortest arc (t may be negative or > 1)."""
-        tt = _t(t, self.wxyz)
+        tt = _t(t)
         return Rotation._trusted(call(lambda q, t: _q.from_rotvec(_scale3(_q.to_rotvec(q), t)), self.wxyz, t=tt))
 
     def __pow__(self, t: Any) -> Rotation:
@@ -376,14 +398,15 @@ class Rotation(Frozen):
         ``t`` broadcasts with the batch; t outside [0, 1] extrapolates along the
         same great circle.
         """
-        tt = _t(t, self.wxyz)
-        _checks.broadcast_batch(self=self.shape, other=other.shape, t=tuple(np.shape(tt)))
-        return Rotation._trusted(call(_q.slerp, self.wxyz, other.wxyz, t=tt))
+        tt = _t(t)
+        if self._c is None or other._c is None or type(tt) is not float:
+            _checks.broadcast_batch(self=self.shape, other=other.shape, t=tuple(np.shape(tt)))
+        return Rotation._trusted(apply(_q.slerp, self, other, t=tt))
 
     def nlerp(self, other: Rotation, t: Any) -> Rotation:
         """Normalised linear interpolation of the quaternions on the shorter arc (not constant speed)."""
-        tt = _t(t, self.wxyz)
-        return Rotation._trusted(call(_q.nlerp, self.wxyz, other.wxyz, t=tt))
+        tt = _t(t)
+        return Rotation._trusted(apply(_q.nlerp, self, other, t=tt))
 
     @staticmethod
     def squad(before: Rotation, start: Rotation, end: Rotation, after: Rotation, t: Any) -> Rotation:
@@ -415,7 +438,7 @@ class Rotation(Frozen):
 
     def canonical(self) -> Rotation:
         """±q with w ≥ 0 (ties: first non-zero of x, y, z positive)."""
-        return Rotation._trusted(call(_q.canonical, self.wxyz), self.to, self.frm)
+        return Rotation._trusted(apply(_q.canonical, self), self.to, self.frm)
 
     def isclose(self, other: Rotation, atol: float | None = None) -> Any:
         """Per element: the angle between the rotations ≤ ``atol`` (q ≡ −q)."""
@@ -430,7 +453,8 @@ class Rotation(Frozen):
 
 
 _new = object.__new__
-_set_wxyz, _set_to, _set_frm = slot_setters(Rotation, "wxyz", "to", "frm")
+_F64 = np.dtype(np.float64)
+_set_a, _set_c, _set_to, _set_frm = slot_setters(Rotation, "_a", "_c", "to", "frm")
 
 
 def _nonzero(v: Any, message: str) -> None:
@@ -526,7 +550,9 @@ def _vec3(x: Any, name: str) -> Any:
     return _checks.float_array(x, name, (3,), keep=False)
 
 
-def _t(t: Any, like: Any) -> Any:
+def _t(t: Any) -> Any:
+    if type(t) is float and t - t == 0.0:
+        return t
     a = _checks.float_array(t, "t")
     if isinstance(a, np.ndarray) and a.ndim == 0:
         return float(a)

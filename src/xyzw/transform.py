@@ -25,7 +25,7 @@ from . import _checks, _lift, linalg
 from ._kernels import affine as _aff
 from ._kernels import mat as _mat
 from ._kernels import num
-from ._value import Frozen, array_repr, call, readonly, slot_setters, wider
+from ._value import Frozen, apply, array_repr, call, packed, readonly, single_components, slot_setters, wider
 from .errors import FrameMismatchError, NotARotationError, ShapeError, SingularMatrixError, XyzwError, format_indices
 from .rotation import Rotation
 from .vector import Homogeneous, Normal, Point, Vector
@@ -105,15 +105,16 @@ def _scale_class(m: Any) -> str:
     return _DIAG
 
 
-def compose_kind(ka: TransformKind, kb: TransformKind, ma: Any, mb: Any) -> TransformKind:
+def compose_kind(ka: TransformKind, kb: TransformKind, a: Any, b: Any) -> TransformKind:
+    """The kind of ``a @ b`` (``a``, ``b`` the transforms, whose matrices decide only for scales)."""
     if ka is K.SCALE and kb is K.SCALE:
         return K.SCALE
     la, ta = _PARTS[ka]
     lb, tb = _PARTS[kb]
     if la == _DIAG and lb not in (_I, _DIAG):
-        la = _scale_class(ma)
+        la = _scale_class(a.matrix)
     if lb == _DIAG and la not in (_I, _DIAG):
-        lb = _scale_class(mb)
+        lb = _scale_class(b.matrix)
     return _kind_of(_join_linear(la, lb), ta or tb)
 
 
@@ -150,24 +151,44 @@ class Transform(Frozen):
     ``0 0 0 1``; ``kind`` describes every element.
     """
 
-    __slots__ = ("frm", "kind", "matrix", "to")
-    matrix: Any
+    # a single float64 transform keeps its 16 entries (row-major) as Python floats (``_c``)
+    # and makes the array (``_a``) only when asked: the scalar path makes no array per operation
+    __slots__ = ("_a", "_c", "frm", "kind", "to")
+    _a: Any
+    _c: tuple[float, ...] | None
     kind: TransformKind
     to: str | None
     frm: str | None
 
     def __init__(self, matrix: Any) -> None:
         t = Transform.from_matrix(matrix)
-        self._init(matrix=t.matrix, kind=t.kind, to=None, frm=None)
+        self._init(_a=t._a, _c=t._c, kind=t.kind, to=None, frm=None)
 
     @classmethod
     def _trusted(cls, matrix: Any, kind: TransformKind, to: str | None = None, frm: str | None = None) -> Transform:
+        """From trusted matrices ``(..., 4, 4)`` or, for one float64 transform, a tuple of its 16 floats."""
         obj = _new(cls)
-        _set_matrix(obj, readonly(matrix))
+        if type(matrix) is tuple:
+            _set_a(obj, None)
+            _set_c(obj, matrix)
+        else:
+            _set_a(obj, readonly(matrix))
+            _set_c(obj, single_components(matrix, (4, 4)))
         _set_kind(obj, kind)
         _set_to(obj, to)
         _set_frm(obj, frm)
         return obj
+
+    @property
+    def matrix(self) -> Any:
+        """The matrices ``(*shape, 4, 4)``, last row ``0 0 0 1`` (read-only)."""
+        a = self._a
+        if a is None:
+            a = packed(self._c, (4, 4))
+            _set_a(self, a)
+        return a
+
+    _arr = matrix
 
     @classmethod
     def _from_kernel(cls, comps: tuple[Any, ...], like: Any, kind: TransformKind) -> Transform:
@@ -305,11 +326,11 @@ class Transform(Frozen):
     # --- accessors ------------------------------------------------------
     @property
     def shape(self) -> tuple[int, ...]:
-        return tuple(self.matrix.shape[:-2])
+        return () if self._c is not None else tuple(self.matrix.shape[:-2])
 
     @property
     def dtype(self) -> Any:
-        return self.matrix.dtype
+        return _F64 if self._c is not None else self.matrix.dtype
 
     @property
     def linear(self) -> Any:
@@ -376,12 +397,14 @@ class Transform(Frozen):
         if isinstance(other, Transform):
             return self.compose(other)
         if isinstance(other, Point):
-            return Point._trusted(self._apply(_aff.apply_point, other.array), self._check_frame(other))
+            return Point._trusted(self._apply_to(_aff.apply_point, other), self._check_frame(other))
         if isinstance(other, Normal):
             return Normal._trusted(self._apply_normals(other.array), self._check_frame(other))
         if isinstance(other, Vector):
-            return Vector._trusted(self._apply(_aff.apply_vector, other.array), self._check_frame(other))
+            return Vector._trusted(self._apply_to(_aff.apply_vector, other), self._check_frame(other))
         if isinstance(other, Homogeneous):
+            if self._c is not None and other._c is not None:
+                return Homogeneous._trusted(apply(_aff.apply_homogeneous, self, other))
             return Homogeneous._trusted(self._apply_h(other.array))
         if isinstance(other, (np.ndarray, list, tuple)) or hasattr(other, "__array_namespace__"):
             a = _checks.float_array(other, "other")
@@ -403,10 +426,10 @@ class Transform(Frozen):
                 f"the left maps from {self.frm!r} but the right maps to {other.to!r} "
                 f"(frames: left to={self.to!r}, frm={self.frm!r}; right to={other.to!r}, frm={other.frm!r})"
             )
-        if self.matrix.shape != other.matrix.shape:
+        if (self._c is None or other._c is None) and self.matrix.shape != other.matrix.shape:
             _checks.broadcast_batch(left=self.shape, right=other.shape)
-        m = call(_aff.compose, self.matrix, other.matrix, matrix=(True, True), trailing=(4, 4))
-        kind = compose_kind(self.kind, other.kind, self.matrix, other.matrix)
+        m = apply(_aff.compose, self, other, matrix=(True, True), trailing=(4, 4))
+        kind = compose_kind(self.kind, other.kind, self, other)
         return Transform._trusted(m, kind, self.to, other.frm)
 
     def _check_frame(self, x: Any) -> str | None:
@@ -417,6 +440,12 @@ class Transform(Frozen):
         if x.frame is None and self.frm is None:
             return None
         return self.to
+
+    def _apply_to(self, kernel: Any, value: Any) -> Any:
+        """``kernel`` on this transform and a Point or Vector: components for single values, else an array."""
+        if self._c is not None and value._c is not None:
+            return apply(kernel, self, value)
+        return self._apply(kernel, value.array)
 
     def _apply(self, kernel: Any, a: Any) -> Any:
         if self.matrix.ndim > 2 and a.ndim > 1:
@@ -461,7 +490,7 @@ class Transform(Frozen):
         k = self.kind
 
         def rule(kernel: Any) -> Any:
-            return call(kernel, self.matrix, matrix=(True,), trailing=(4, 4))
+            return apply(kernel, self, matrix=(True,), trailing=(4, 4))
 
         if k is K.IDENTITY:
             out = self.matrix
@@ -532,7 +561,8 @@ class Transform(Frozen):
 
 
 _new = object.__new__
-_set_matrix, _set_kind, _set_to, _set_frm = slot_setters(Transform, "matrix", "kind", "to", "frm")
+_set_a, _set_c, _set_kind, _set_to, _set_frm = slot_setters(Transform, "_a", "_c", "kind", "to", "frm")
+_F64 = np.dtype(np.float64)
 
 
 def _apply_normal(m: Any, n: Any) -> Any:

@@ -25,7 +25,7 @@ import numpy as np
 from . import _checks
 from ._kernels import num
 from ._kernels import vec as _vec
-from ._value import Frozen, array_repr, call, join_frames, readonly, slot_setters
+from ._value import Frozen, apply, array_repr, call, join_frames, packed, readonly, single_components, slot_setters
 from .errors import DegenerateInputError, PointAtInfinityError, format_indices
 
 T = TypeVar("T", bound="_Triple")
@@ -55,19 +55,45 @@ def _components_to_array(args: tuple[Any, ...], name: str, k: int) -> Any:
 class _Triple(Frozen):
     """A batch of 3-component values with an optional frame tag."""
 
-    __slots__ = ("array", "frame")
-    array: Any
+    # a single float64 value keeps its components as Python floats (``_c``) and makes
+    # its array (``_a``) only when asked: the scalar path makes no array per operation
+    __slots__ = ("_a", "_c", "frame")
+    _a: Any
+    _c: tuple[float, float, float] | None
     frame: str | None
 
     def __init__(self, *components: Any, frame: str | None = None) -> None:
-        self._init(array=_components_to_array(components, type(self).__name__.lower(), 3), frame=frame)
+        if len(components) == 3:
+            x, y, z = components
+            if type(x) is float and type(y) is float and type(z) is float and x - x == 0.0 and y - y == 0.0 and z - z == 0.0:
+                self._init(_a=None, _c=components, frame=frame)  # three finite Python floats
+                return
+        a = _components_to_array(components, type(self).__name__.lower(), 3)
+        self._init(_a=a, _c=single_components(a, (3,)), frame=frame)
 
     @classmethod
     def _trusted(cls: type[T], array: Any, frame: str | None = None) -> T:
+        """A value from a trusted array ``(..., 3)`` or, for one float64 value, a tuple of its floats."""
         obj = _new(cls)
-        _set_array(obj, array)
+        if type(array) is tuple:
+            _set_a(obj, None)
+            _set_c(obj, array)
+        else:
+            _set_a(obj, array)
+            _set_c(obj, single_components(array, (3,)))
         _set_frame(obj, frame)
         return obj
+
+    @property
+    def array(self) -> Any:
+        """The values as an array ``(*shape, 3)`` (read-only)."""
+        a = self._a
+        if a is None:
+            a = packed(self._c, (3,))
+            _set_a(self, a)
+        return a
+
+    _arr = array
 
     @property
     def x(self) -> Any:
@@ -84,11 +110,11 @@ class _Triple(Frozen):
     @property
     def shape(self) -> tuple[int, ...]:
         """The batch shape (``()`` for a single value)."""
-        return tuple(self.array.shape[:-1])
+        return () if self._c is not None else tuple(self.array.shape[:-1])
 
     @property
     def dtype(self) -> Any:
-        return self.array.dtype
+        return _F64 if self._c is not None else self.array.dtype
 
     def __len__(self) -> int:
         if not self.shape:
@@ -122,7 +148,8 @@ class _Triple(Frozen):
 
 
 _new = object.__new__
-_set_array, _set_frame = slot_setters(_Triple, "array", "frame")
+_set_a, _set_c, _set_frame = slot_setters(_Triple, "_a", "_c", "frame")
+_F64 = np.dtype(np.float64)
 
 
 def _scalar(s: Any) -> Any:
@@ -136,20 +163,20 @@ class Vector(_Triple):
 
     def __add__(self, other: Any) -> Any:
         if isinstance(other, Point):
-            return Point._trusted(call(_vec.add, self.array, other.array), join_frames(self.frame, other.frame, "Vector + Point"))
+            return Point._trusted(apply(_vec.add, self, other), join_frames(self.frame, other.frame, "Vector + Point"))
         if isinstance(other, Vector) and not isinstance(other, Normal):
-            return Vector._trusted(call(_vec.add, self.array, other.array), join_frames(self.frame, other.frame, "Vector + Vector"))
+            return Vector._trusted(apply(_vec.add, self, other), join_frames(self.frame, other.frame, "Vector + Vector"))
         return NotImplemented
 
     def __sub__(self, other: Any) -> Any:
         if isinstance(other, Point):
             raise TypeError("Vector - Point has no meaning: a direction minus a position; did you mean Point - Vector?")
         if isinstance(other, Vector) and not isinstance(other, Normal):
-            return Vector._trusted(call(_vec.sub, self.array, other.array), join_frames(self.frame, other.frame, "Vector - Vector"))
+            return Vector._trusted(apply(_vec.sub, self, other), join_frames(self.frame, other.frame, "Vector - Vector"))
         return NotImplemented
 
     def __neg__(self) -> Vector:
-        return type(self)._trusted(call(_vec.neg, self.array), self.frame)
+        return type(self)._trusted(apply(_vec.neg, self), self.frame)
 
     def __mul__(self, s: Any) -> Any:
         if isinstance(s, (_Triple, Homogeneous)):
@@ -171,34 +198,34 @@ class Vector(_Triple):
     def dot(self, other: Vector) -> Any:
         """a·b, of the broadcast batch shape."""
         join_frames(self.frame, other.frame, "dot")
-        return call(_vec.dot, self.array, other.array, out="scalar")
+        return apply(_vec.dot, self, other, out="scalar")
 
     def cross(self, other: Vector) -> Vector:
         """a×b (right-hand rule)."""
         f = join_frames(self.frame, other.frame, "cross")
-        return Vector._trusted(call(_vec.cross, self.array, other.array), f)
+        return Vector._trusted(apply(_vec.cross, self, other), f)
 
     def norm(self) -> Any:
         """‖v‖, exact for tiny and huge components (pre-scaled)."""
-        return call(_vec.norm, self.array, out="scalar")
+        return apply(_vec.norm, self, out="scalar")
 
     def normalized(self: T) -> T:
         """v / ‖v‖; a zero vector raises :class:`DegenerateInputError`."""
-        _require_nonzero(self.array, type(self).__name__.lower())
-        return type(self)._trusted(call(_vec.normalize, self.array), self.frame)
+        _require_nonzero(self, type(self).__name__.lower())
+        return type(self)._trusted(apply(_vec.normalize, self), self.frame)
 
     def angle_to(self, other: Vector) -> Any:
         """The angle in [0, π] between the two directions: atan2(‖a×b‖, a·b)."""
         join_frames(self.frame, other.frame, "angle_to")
-        _require_nonzero(self.array, "self")
-        _require_nonzero(other.array, "other")
-        return call(_vec.angle, self.array, other.array, out="scalar")
+        _require_nonzero(self, "self")
+        _require_nonzero(other, "other")
+        return apply(_vec.angle, self, other, out="scalar")
 
     def project_onto(self, other: Vector) -> Vector:
         """The component of ``self`` along ``other``: (a·b / b·b) b."""
         f = join_frames(self.frame, other.frame, "project_onto")
-        _require_nonzero(other.array, "other")
-        return Vector._trusted(call(_vec.project_onto, self.array, other.array), f)
+        _require_nonzero(other, "other")
+        return Vector._trusted(apply(_vec.project_onto, self, other), f)
 
     def lerp(self, other: Vector, t: Any) -> Vector:
         """a + t (b − a); ``t`` broadcasts with the batch."""
@@ -217,12 +244,12 @@ class Normal(Vector):
 
     def __add__(self, other: Any) -> Any:
         if isinstance(other, Normal):
-            return Normal._trusted(call(_vec.add, self.array, other.array), join_frames(self.frame, other.frame, "Normal + Normal"))
+            return Normal._trusted(apply(_vec.add, self, other), join_frames(self.frame, other.frame, "Normal + Normal"))
         return NotImplemented
 
     def __sub__(self, other: Any) -> Any:
         if isinstance(other, Normal):
-            return Normal._trusted(call(_vec.sub, self.array, other.array), join_frames(self.frame, other.frame, "Normal - Normal"))
+            return Normal._trusted(apply(_vec.sub, self, other), join_frames(self.frame, other.frame, "Normal - Normal"))
         return NotImplemented
 
 
@@ -239,16 +266,16 @@ class Point(_Triple):
                 "or use Point.lerp for a point between them."
             )
         if isinstance(other, Vector) and not isinstance(other, Normal):
-            return Point._trusted(call(_vec.add, self.array, other.array), join_frames(self.frame, other.frame, "Point + Vector"))
+            return Point._trusted(apply(_vec.add, self, other), join_frames(self.frame, other.frame, "Point + Vector"))
         return NotImplemented
 
     __radd__ = __add__
 
     def __sub__(self, other: Any) -> Any:
         if isinstance(other, Point):
-            return Vector._trusted(call(_vec.sub, self.array, other.array), join_frames(self.frame, other.frame, "Point - Point"))
+            return Vector._trusted(apply(_vec.sub, self, other), join_frames(self.frame, other.frame, "Point - Point"))
         if isinstance(other, Vector) and not isinstance(other, Normal):
-            return Point._trusted(call(_vec.sub, self.array, other.array), join_frames(self.frame, other.frame, "Point - Vector"))
+            return Point._trusted(apply(_vec.sub, self, other), join_frames(self.frame, other.frame, "Point - Vector"))
         return NotImplemented
 
     def __mul__(self, s: Any) -> Any:
@@ -261,7 +288,7 @@ class Point(_Triple):
     def distance_to(self, other: Point) -> Any:
         """‖other − self‖."""
         join_frames(self.frame, other.frame, "distance_to")
-        return call(lambda a, b: _vec.norm(_vec.sub(a, b)), self.array, other.array, out="scalar")
+        return apply(_distance, self, other, out="scalar")
 
     def lerp(self, other: Point, t: Any) -> Point:
         """The point a + t (b − a); ``t`` broadcasts with the batch."""
@@ -283,21 +310,41 @@ class Homogeneous(Frozen):
     Point([1., 2., 3.])
     """
 
-    __slots__ = ("array",)
-    array: Any
+    # like _Triple: one float64 value keeps its floats (``_c``), its array (``_a``) is made when asked
+    __slots__ = ("_a", "_c")
+    _a: Any
+    _c: tuple[float, float, float, float] | None
 
     def __init__(self, *components: Any) -> None:
-        self._init(array=_components_to_array(components, "homogeneous", 4))
+        a = _components_to_array(components, "homogeneous", 4)
+        self._init(_a=a, _c=single_components(a, (4,)))
 
     @classmethod
     def _trusted(cls, array: Any) -> Homogeneous:
+        """From a trusted array ``(..., 4)`` or, for one float64 value, a tuple of its floats."""
         obj = _new(cls)
-        _set_h_array(obj, array)
+        if type(array) is tuple:
+            _set_h_a(obj, None)
+            _set_h_c(obj, array)
+        else:
+            _set_h_a(obj, array)
+            _set_h_c(obj, single_components(array, (4,)))
         return obj
 
     @property
+    def array(self) -> Any:
+        """The coordinates as an array ``(*shape, 4)`` (read-only)."""
+        a = self._a
+        if a is None:
+            a = packed(self._c, (4,))
+            _set_h_a(self, a)
+        return a
+
+    _arr = array
+
+    @property
     def shape(self) -> tuple[int, ...]:
-        return tuple(self.array.shape[:-1])
+        return () if self._c is not None else tuple(self.array.shape[:-1])
 
     @property
     def xyz(self) -> Any:
@@ -332,7 +379,7 @@ class Homogeneous(Frozen):
         return array_repr("Homogeneous", self.array)
 
 
-(_set_h_array,) = slot_setters(Homogeneous, "array")
+_set_h_a, _set_h_c = slot_setters(Homogeneous, "_a", "_c")
 
 
 def _append_w(a: Any, w: float) -> Any:
@@ -354,8 +401,21 @@ def _t_vec(t: Any, like: Any) -> Any:
     return a
 
 
-def _require_nonzero(a: Any, name: str) -> None:
-    if isinstance(a, np.ndarray) and a.ndim == 1:  # the scalar fast path
+def _distance(a: Any, b: Any) -> Any:
+    return _vec.norm(_vec.sub(a, b))
+
+
+def _require_nonzero(value: Any, name: str) -> None:
+    """``value`` (a vector or an array ``(..., 3)``) has no zero-length element."""
+    if isinstance(value, _Triple):
+        c = value._c
+        if c is not None:  # the scalar fast path
+            if any(c):
+                return
+            raise DegenerateInputError(f"`{name}` has zero length at batch index [()]; its direction is undefined")
+        value = value.array
+    a = value
+    if isinstance(a, np.ndarray) and a.ndim == 1:
         if any(a.tolist()):
             return
         raise DegenerateInputError(f"`{name}` has zero length at batch index [()]; its direction is undefined")

@@ -201,6 +201,8 @@ def two_sum(a: Any, b: Any) -> tuple[Any, Any]:
 
 def reciprocal_near_one(x: Any) -> Any:
     """1/x for x = 1 + δ with |δ| ≤ 1e-7, as 2 − x (relative error δ², no division); exact systems get 1/x."""
+    if type(x) is float:
+        return 2.0 - x
     if is_symbolic(x):
         return 1 / x
     return 2.0 - x

@@ -33,7 +33,7 @@ from ._kernels import mat as _mat
 from ._kernels import num
 from ._kernels import projection as _proj
 from ._kernels import vec as _vec
-from ._value import Frozen, call, packed, readonly
+from ._value import Frozen, call, packed, readonly, slot_setters
 from .errors import DegenerateInputError, ShapeError, XyzwError, format_indices
 from .transform import Transform, TransformKind
 from .vector import Point, Vector
@@ -222,7 +222,8 @@ class Projection(Frozen):
             except (struct.error, TypeError):
                 matrix = np.array(m, dtype=float).reshape(4, 4)
         obj = object.__new__(cls)
-        obj._init(matrix=readonly(matrix), forward=forward, depth_range=depth_range, near=near, far=far, kind=kind)
+        for setter, value in zip(_PROJECTION_SETTERS, (readonly(matrix), forward, depth_range, near, far, kind), strict=True):
+            setter(obj, value)
         return obj
 
     @staticmethod
@@ -236,6 +237,11 @@ class Projection(Frozen):
 
     @staticmethod
     def _like(*values: Any) -> Any:
+        for v in values:
+            if type(v) is not float and type(v) is not int:
+                break
+        else:
+            return None
         return next((v for v in values if type(v) is not float and type(v) is not int and _checks._is_foreign_array(v)), None)
 
     @staticmethod
@@ -340,6 +346,9 @@ class Projection(Frozen):
         if camera is not None:
             m = m @ _checks.to_numpy(camera.view.matrix)
         return Frustum(m, self.depth_range)
+
+
+_PROJECTION_SETTERS = slot_setters(Projection, "matrix", "forward", "depth_range", "near", "far", "kind")
 
 
 class Viewport(Frozen):

@@ -31,7 +31,12 @@ if TYPE_CHECKING:
 def _quat(q: Any, name: str) -> Any:
     if isinstance(q, (list, tuple)) and len(q) == 4 and all(np.ndim(c) == 0 for c in q):
         q = np.asarray(q, dtype=float)
-    return _checks.float_array(q, name, (4,), keep=False)
+    a = _checks.float_array(q, name, (4,), keep=False, finite=False)
+    if not isinstance(a, np.ndarray):
+        _checks.check_finite(a, name, 1)
+    # a NumPy batch is checked after normalising instead: NaN or inf anywhere in the input makes the
+    # output non-finite, which _normalized tests anyway (one pass over memory instead of two)
+    return a
 
 
 def _normalized(a: Any, name: str, kernel: Any) -> Any:
@@ -40,6 +45,7 @@ def _normalized(a: Any, name: str, kernel: Any) -> Any:
         with np.errstate(all="ignore"):
             out = call(kernel, a, tol=4 * _checks.eps(getattr(a, "dtype", None)))
     except ZeroDivisionError:  # a single value runs on Python floats, where 0/0 raises
+        _checks.check_finite(a, name, 1)
         raise DegenerateInputError(f"Cannot normalize `{name}`: zero norm at batch index [()]") from None
     host = _checks.host(out)
     if host is None:  # lazy: a zero quaternion comes out NaN (0/0)
@@ -47,6 +53,7 @@ def _normalized(a: Any, name: str, kernel: Any) -> Any:
     with np.errstate(all="ignore"):
         clean = bool(np.isfinite(np.add.reduce(host, axis=None))) if host.size else True
     if not clean:
+        _checks.check_finite(a, name, 1)
         zero = np.all(_checks.to_numpy(a) == 0, axis=-1)
         raise DegenerateInputError(f"Cannot normalize `{name}`: zero norm at batch index {format_indices(zero)}")
     return out
@@ -167,7 +174,7 @@ class Rotation(Frozen):
             r = u @ vt
             host = host.copy()
             host[creep] = r
-        return cls._trusted(call(_q.from_matrix, host.astype(a.dtype), matrix=(True,)))
+        return cls._trusted(call(_q.from_matrix, host.astype(a.dtype, copy=False), matrix=(True,)))
 
     @classmethod
     def from_axis_angle(cls, axis: Any, angle: Any) -> Rotation:

@@ -169,10 +169,11 @@ BLOCK = 8192
 def run_blocked(kernel: Any, flat: Flat, out: str, dtype: Any) -> Any:
     """The kernel over a large NumPy batch, ``BLOCK`` elements at a time.
 
-    Each block's components are copied into contiguous float64 rows, so the
-    kernel's temporaries stay in cache instead of making one pass over main
-    memory per arithmetic operation; the numbers are those of the whole-array
-    path (every operation is elementwise). Returns ``(n, k)``, or ``(n,)`` for
+    The kernel's temporaries for one block stay in cache instead of each
+    arithmetic operation making a pass over main memory; float64 components
+    are read as views of the block (it is in cache after the first read),
+    float32 ones are copied to float64 once. The numbers are those of the
+    whole-array path (every operation is elementwise). Returns ``(n, k)``, or ``(n,)`` for
     ``out="scalar"``, in ``dtype``.
     """
     n = flat.n
@@ -184,7 +185,13 @@ def run_blocked(kernel: Any, flat: Flat, out: str, dtype: Any) -> Any:
         stop = min(start + BLOCK, n)
         comps = []
         for x, f in zip(flat.inputs, fixed, strict=True):
-            comps.append(f if f is not None else tuple(np.array(x[start:stop].T, dtype=np.float64)))
+            if f is not None:
+                comps.append(f)
+            elif x.dtype == np.float64:
+                blk = x[start:stop]
+                comps.append(tuple(blk[:, i] for i in range(blk.shape[1])))
+            else:
+                comps.append(tuple(np.array(x[start:stop].T, dtype=np.float64)))
         pos = comps[:n_pos]
         kw = {k: c[0] for k, c in zip(names, comps[n_pos:], strict=True)}
         res = kernel(*pos, **flat.static, **kw)

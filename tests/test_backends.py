@@ -1,6 +1,7 @@
 """Every kernel gives the same numbers on Python floats, NumPy and array_api_strict (and sympy)."""
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -378,3 +379,24 @@ def test_blocked_public_operations_match_the_whole_array_path(monkeypatch):
         assert a.dtype == b.dtype and a.shape == b.shape and not a.flags.writeable
         np.testing.assert_array_equal(a, b)
     assert blocked[4].dtype == np.float32 and blocked[6].dtype == np.float32  # computed in float64, rounded once
+
+
+def test_fused_loops_are_vectorised():
+    """The loops read and write with compile-time strides, which LLVM turns into SIMD code."""
+    pytest.importorskip("numba")
+    import platform
+
+    from xyzw import _fused
+
+    if platform.machine().lower() not in ("x86_64", "amd64"):
+        pytest.skip("the SIMD check reads x86-64 LLVM IR")
+    q = np.random.default_rng(12).standard_normal((64, 4))
+    mod, width, _scalar_out = _fused.compiled(quat.normalize, (4,), (False,), {}, (), (1,))
+    ns: dict = {}
+    src = Path(mod.__file__).read_text().replace("cache=True", "cache=False")  # numba cannot inspect cached code
+    exec(compile(src, "fused_loop", "exec"), ns)
+    out = np.empty((64, width))
+    ns["serial"](q, out)
+    ir = "".join(ns["serial"].inspect_llvm().values())
+    assert " x double>" in ir  # vector registers of doubles
+    np.testing.assert_allclose(out, q / np.linalg.norm(q, axis=-1, keepdims=True), rtol=1e-15)

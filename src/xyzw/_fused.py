@@ -79,17 +79,22 @@ def _codegen(prog: Any, in_names: list[list[str]], out: Any, strides: tuple[int,
             raise TypeError("kernel output is not traceable")
     n_in = len(in_names)
     args = ", ".join(f"x{i}" for i in range(n_in))
-    # strides are compile-time constants: a broadcast input reads row 0, the others row i, so loops vectorise
-    body = [f"{c} = x{i}[{'i' if strides[i] else '0'}, {j}]" for i, comps in enumerate(in_names) for j, c in enumerate(comps)]
+    # every array is read flat with compile-time strides (a broadcast input at offset j, the others at
+    # width * i + j): constant-stride accesses are what LLVM vectorises (2-D indexing carries runtime strides)
+    body = [
+        f"{c} = f{i}[{f'{len(comps)} * i + {j}' if strides[i] else j}]" for i, comps in enumerate(in_names) for j, c in enumerate(comps)
+    ]
     body += prog.lines
-    body += [f"out[i, {j}] = {r}" for j, r in enumerate(refs)]
+    body += [f"of[{len(refs)} * i + {j}] = {r}" for j, r in enumerate(refs)]
     inner = "".join(f"            {line}\n" for line in body)
+    flats = "".join(f"        f{i} = x{i}.reshape(-1)\n" for i in range(n_in)) + "        of = out.reshape(-1)\n"
     src = (
         "import math\n\nimport numba\n\n\n"
         "def _make(parallel):\n"
         "    rng = numba.prange if parallel else range\n\n"
         '    @numba.njit(cache=True, error_model="numpy", parallel=parallel, nogil=True)\n'
         f"    def loop({args}, out):\n"
+        f"{flats}"
         "        for i in rng(out.shape[0]):\n"
         f"{inner}\n"
         "    return loop\n\n\n"

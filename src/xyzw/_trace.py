@@ -112,12 +112,12 @@ class Tracer:
         return self._bin("!=", o, boolean=True)
 
     def __and__(self, o: Any) -> Tracer:
-        return self._bin("and", o, boolean=True)
+        return self._bin("&", o, boolean=True)  # on booleans: no short-circuit branch to stop vectorising
 
     __rand__ = __and__
 
     def __or__(self, o: Any) -> Tracer:
-        return self._bin("or", o, boolean=True)
+        return self._bin("|", o, boolean=True)
 
     __ror__ = __or__
 

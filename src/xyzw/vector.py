@@ -211,7 +211,9 @@ class Vector(_Triple):
 
     def normalized(self: T) -> T:
         """v / ‖v‖; a zero vector raises :class:`DegenerateInputError`."""
-        _require_nonzero(self, type(self).__name__.lower())
+        c = self._c
+        if c is None or not any(c):
+            _require_nonzero(self, type(self).__name__.lower())
         return type(self)._trusted(apply(_vec.normalize, self), self.frame)
 
     def angle_to(self, other: Vector) -> Any:

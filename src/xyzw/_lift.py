@@ -167,7 +167,7 @@ BLOCK = 8192
 
 
 def run_blocked(kernel: Any, flat: Flat, out: str, dtype: Any) -> Any:
-    """The kernel over a large NumPy batch, ``BLOCK`` elements at a time.
+    """The kernel over a large NumPy batch, a block of at most ``BLOCK`` elements at a time.
 
     The kernel's temporaries for one block stay in cache instead of each
     arithmetic operation making a pass over main memory; float64 components
@@ -177,12 +177,16 @@ def run_blocked(kernel: Any, flat: Flat, out: str, dtype: Any) -> Any:
     ``out="scalar"``, in ``dtype``.
     """
     n = flat.n
+    # a block's inputs and output (plus a few temporaries) in about 1 MiB, within a core's L2 cache:
+    # wide inputs (4x4 matrices) take shorter blocks, BLOCK elements at most
+    width = sum(w for w, stride in zip(flat.widths, flat.strides, strict=True) if stride) + 4
+    step = max(512, min(BLOCK, (1 << 17) // width))
     names = list(flat.dyn)
     n_pos = len(flat.inputs) - len(names)
     fixed: list[Any] = [None if s else tuple(float(c) for c in x[0]) for x, s in zip(flat.inputs, flat.strides, strict=True)]
     result: Any = None
-    for start in range(0, n, BLOCK):
-        stop = min(start + BLOCK, n)
+    for start in range(0, n, step):
+        stop = min(start + step, n)
         comps = []
         for x, f in zip(flat.inputs, fixed, strict=True):
             if f is not None:

@@ -392,6 +392,8 @@ class Transform(Frozen):
 
     # --- algebra ------------------------------------------------------------
     def __matmul__(self, other: Any) -> Any:
+        if type(other) is Homogeneous and self._c is not None and other._c is not None:  # the scalar path, first
+            return Homogeneous._trusted(apply(_aff.apply_homogeneous, self, other))
         if isinstance(other, Rotation):
             other = Transform.from_rotation(other).with_frames(other.to, other.frm)
         if isinstance(other, Transform):
@@ -403,8 +405,6 @@ class Transform(Frozen):
         if isinstance(other, Vector):
             return Vector._trusted(self._apply_to(_aff.apply_vector, other), self._check_frame(other))
         if isinstance(other, Homogeneous):
-            if self._c is not None and other._c is not None:
-                return Homogeneous._trusted(apply(_aff.apply_homogeneous, self, other))
             return Homogeneous._trusted(self._apply_h(other.array))
         if isinstance(other, (np.ndarray, list, tuple)) or hasattr(other, "__array_namespace__"):
             a = _checks.float_array(other, "other")

@@ -44,10 +44,12 @@ def batch_table(res: dict, out: list[str]) -> None:
         rs = [r for r in rows if r["op"] == op]
         floor = rs[0]["floor_s"]
         mine = {r["impl"]: r["median_s"] for r in rs if r["impl"] in XYZW}
-        unchecked = next((r["median_s"] for r in rs if r["impl"] == "xyzw(assume_valid)"), None)
-        if unchecked is not None and any(r["impl"].endswith("(assume_valid)") for r in peers_of(rs)):
-            # like with like: the fastest peer here skips its checks, so does this xyzw entry
-            mine["xyzw"] = unchecked
+        if any(r["impl"].endswith("(assume_valid)") for r in peers_of(rs)):
+            # like with like: the fastest peer here skips its checks, so do these xyzw entries
+            for impl in XYZW:
+                unchecked = next((r["median_s"] for r in rs if r["impl"] == f"{impl}(assume_valid)"), None)
+                if unchecked is not None:
+                    mine[impl] = unchecked
         peers = [r for r in rs if _is_peer(r["impl"])]
         if not peers or "xyzw" not in mine:
             continue

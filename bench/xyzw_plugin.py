@@ -92,9 +92,8 @@ def register_impls(pb):
     for op, make in BATCH.items():
         pb.register("batch", op, "xyzw")(_fast(True)(make))
         pb.register("batch", op, "xyzw-nofast")(_fast(False)(make))
-    pb.register("batch", "mat3_to_quat", "xyzw(assume_valid)")(
-        _fast(True)(lambda d: (lambda: xw.Rotation.from_matrix(d.R, assume_valid=True), _q))
-    )
+    for name, fast in (("xyzw(assume_valid)", True), ("xyzw-nofast(assume_valid)", False)):
+        pb.register("batch", "mat3_to_quat", name)(_fast(fast)(lambda d: (lambda: xw.Rotation.from_matrix(d.R, assume_valid=True), _q)))
     for op in pb.OPS["scalar"]:
 
         def setup(s, op=op):

@@ -4,6 +4,8 @@ A batch of shape ``()`` held in a NumPy array becomes a tuple of Python
 floats, so kernels on single values run without NumPy overhead; larger
 batches become one array per component. ``join`` broadcasts components of
 different batch shapes (kernels may return constants such as ``0.0``).
+:func:`flatten` and :func:`run_blocked` run a large NumPy batch a
+cache-sized block at a time (and give the fused loops their flat inputs).
 """
 
 from __future__ import annotations

@@ -135,3 +135,25 @@ def test_general_inverse_after_the_newton_step() -> None:
     ref = x0 + x0 @ (np.eye(4, dtype=LD) - a.astype(LD) @ x0)
     rel = np.abs(xw.linalg.inverse(a) - ref).max(axis=(1, 2)) / np.abs(ref).max(axis=(1, 2)) / np.linalg.cond(a)
     assert rel.max() <= 2 * EPS
+
+
+@pytest.mark.parametrize("k", [-700, -100, -30, -20, 0, 20, 30, 100, 700])
+def test_general_inverse_scales_only_extreme_matrices(k: int) -> None:
+    """Entries within 2^±24 are not rescaled, so a power-of-two scale passes through exactly; extreme ones are."""
+    m = np.random.default_rng(21).standard_normal((500, 4, 4))
+    base = xw.linalg.inverse(m)
+    scaled = xw.linalg.inverse(np.ldexp(m, k))
+    want = np.ldexp(base, -k)
+    if abs(k) <= 20:
+        np.testing.assert_array_equal(scaled, want)
+    else:
+        cond = np.linalg.cond(m)[:, None, None]
+        assert np.all(np.abs(scaled - want) <= 8 * np.finfo(float).eps * cond * np.abs(want).max(axis=(1, 2), keepdims=True))
+
+
+def test_general_inverse_of_an_integer_matrix_with_unit_determinant_is_exact() -> None:
+    """Unscaled, the cofactors of small integers are exact integers: so is the inverse (no rounding on the way in)."""
+    m = np.array([[3.0, 1, 0, 0], [2, 1, 0, 0], [0, 0, 5, 2], [0, 0, 2, 1]])
+    want = np.array([[1.0, -1, 0, 0], [-2, 3, 0, 0], [0, 0, 1, -2], [0, 0, -2, 5]])
+    np.testing.assert_array_equal(xw.linalg.inverse(m), want)
+    np.testing.assert_array_equal(xw.linalg.inverse(np.broadcast_to(m, (3, 4, 4))), np.broadcast_to(want, (3, 4, 4)))

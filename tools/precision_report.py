@@ -355,10 +355,11 @@ def write(rows, n, ref_check, seconds, path):
         "to double length (Dekker's products) so each component rounds once after the atan2. Matrix → quaternion "
         "uses 1 − tr + 2mᵢᵢ for the largest-diagonal candidates, extrinsic Euler angles multiply the first two "
         "turns first, and the cofactor inverse takes one Newton step X + X(I − AX).",
-        "- **General 4x4 inverse.** The cofactor method of the course, refined by one Newton step in float64, "
-        "stays within 15 % of LU's worst relative error per condition number (both about 1 eps, at condition "
-        "numbers near 2): the residual I − AX itself rounds at that level; computing it to double length would "
-        "cost three times the inverse.",
+        "- **General 4x4 inverse.** The cofactor method of the course, refined by one Newton step in float64. "
+        "Matrices whose entries lie within 2^±24 are not rescaled before the cofactors (dividing every entry by "
+        "the largest one, as xyzw did before, rounded each entry on the way in and again on the way out, and "
+        "left xyzw 15 % above LU's worst case); only larger or smaller ones are, so that the determinant cannot "
+        "over- or underflow.",
         "- **Singular grid, float32 Euler.** Inside the gimbal-lock band (5e-15 rad in float64, 1e-6 rad in "
         "float32, as docs/euler.md and the reliability catalogue require: rounded float32 data at an exact lock "
         "sits up to 6.7e-7 rad from it) xyzw sets the third angle to 0 by the course's rule, which costs up to "

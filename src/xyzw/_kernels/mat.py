@@ -89,11 +89,17 @@ def inverse_with_det(m: M, n: int) -> M:
 def inverse_checked(m: M, n: int) -> M:
     """Entries of M⁻¹, then det M and the 1-norm condition number ‖A‖₁‖A⁻¹‖₁, from one pass.
 
-    M is first scaled to a largest entry of 1 (a numerical branch), so the
-    determinant neither under- nor overflows; the scale is undone at the end.
+    An M whose largest entry is outside 2^±24 is first scaled to a largest
+    entry of 1 (a numerical branch), so the determinant neither under- nor
+    overflows; the scale is undone at the end. Others are not scaled: the
+    division would round every entry on the way in and again on the way out.
     An exactly singular M gives a condition number of +inf.
     """
     s = num.scale_of(*m)
+    if not num.is_symbolic(s):
+        # entries of moderate size are not scaled at all (dividing by s rounds every entry twice);
+        # the determinant of a 4x4 of entries within 2^±24 neither over- nor underflows, even in float32
+        s = num.where((s > 2.0**-24) & (s < 2.0**24), 1.0, s)
     a = tuple(x / s for x in m)
     inv, d = inverse(a, n)
     if not num.is_symbolic(*a):

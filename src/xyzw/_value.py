@@ -86,6 +86,41 @@ def single_components(a: Any, shape: tuple[int, ...]) -> tuple[float, ...] | Non
     return None
 
 
+class Lazy(Frozen):
+    """A value whose data is an array ``(*shape, *TRAILING)`` or, for one float64 value, a tuple of floats.
+
+    A single float64 value keeps its components as Python floats (``_c``) and
+    makes its read-only array (``_a``) only when asked, once: the scalar path
+    (:func:`apply`) makes no array per operation.
+    """
+
+    __slots__ = ("_a", "_c")
+    _a: Any
+    _c: tuple[float, ...] | None
+    TRAILING: tuple[int, ...] = ()
+
+    def _store(self, data: Any) -> None:
+        """Set from a trusted read-only array or a tuple of one value's floats (row-major)."""
+        if type(data) is tuple:
+            _set_lazy_a(self, None)
+            _set_lazy_c(self, data)
+        else:
+            _set_lazy_a(self, data)
+            _set_lazy_c(self, single_components(data, self.TRAILING))
+
+    def _data(self) -> Any:
+        """The array, made from the floats on first use."""
+        a = self._a
+        if a is None:
+            c: Any = self._c
+            a = _NDARRAY(self.TRAILING, _F64, _packer(len(c))(*c))
+            _set_lazy_a(self, a)
+        return a
+
+
+_set_lazy_a, _set_lazy_c = slot_setters(Lazy, "_a", "_c")
+
+
 def _is_array(p: Any) -> bool:
     return isinstance(p, (_NDARRAY, np.generic)) or hasattr(p, "shape")
 

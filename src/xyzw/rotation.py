@@ -18,7 +18,7 @@ from . import _checks, _lift, linalg
 from ._kernels import mat as _mat
 from ._kernels import num
 from ._kernels import quat as _q
-from ._value import Frozen, apply, array_repr, call, packed, readonly, single_components, slot_setters, wider
+from ._value import Lazy, apply, array_repr, call, readonly, slot_setters, wider
 from .errors import DegenerateInputError, FrameMismatchError, NotARotationError, ShapeError, format_indices
 from .vector import Point, Vector
 
@@ -64,7 +64,7 @@ def default_atol(a: Any) -> float:
     return 3e-4 if _checks.is_float32(a) else 1e-8
 
 
-class Rotation(Frozen):
+class Rotation(Lazy):
     """A batch of rotations stored as unit quaternions in ``wxyz`` order.
 
     Invariants: ``wxyz.shape == (*shape, 4)``; ‖wxyz‖ = 1 to 8·eps(dtype).
@@ -72,11 +72,8 @@ class Rotation(Frozen):
     the quaternion order is always in the name.
     """
 
-    # a single float64 rotation keeps its quaternion as Python floats (``_c``) and makes
-    # the array (``_a``) only when asked: the scalar path makes no array per operation
-    __slots__ = ("_a", "_c", "frm", "to")
-    _a: Any
-    _c: tuple[float, float, float, float] | None
+    __slots__ = ("frm", "to")
+    TRAILING = (4,)
     to: str | None
     frm: str | None
 
@@ -90,12 +87,7 @@ class Rotation(Frozen):
     def _trusted(cls, wxyz: Any, to: str | None = None, frm: str | None = None) -> Rotation:
         """From trusted unit quaternions ``(..., 4)`` or, for one float64 rotation, a tuple of its floats."""
         obj = _new(cls)
-        if type(wxyz) is tuple:
-            _set_a(obj, None)
-            _set_c(obj, wxyz)
-        else:
-            _set_a(obj, readonly(wxyz))
-            _set_c(obj, single_components(wxyz, (4,)))
+        obj._store(readonly(wxyz))
         _set_to(obj, to)
         _set_frm(obj, frm)
         return obj
@@ -103,11 +95,7 @@ class Rotation(Frozen):
     @property
     def wxyz(self) -> Any:
         """The unit quaternions ``(*shape, 4)`` in (w, x, y, z) order (read-only)."""
-        a = self._a
-        if a is None:
-            a = packed(self._c, (4,))
-            _set_a(self, a)
-        return a
+        return self._data()
 
     _arr = wxyz
 
@@ -461,7 +449,7 @@ class Rotation(Frozen):
 
 _new = object.__new__
 _F64 = np.dtype(np.float64)
-_set_a, _set_c, _set_to, _set_frm = slot_setters(Rotation, "_a", "_c", "to", "frm")
+_set_to, _set_frm = slot_setters(Rotation, "to", "frm")
 
 
 def _nonzero(v: Any, message: str) -> None:

@@ -25,7 +25,7 @@ from . import _checks, _lift, linalg
 from ._kernels import affine as _aff
 from ._kernels import mat as _mat
 from ._kernels import num
-from ._value import Frozen, apply, array_repr, call, packed, readonly, single_components, slot_setters, wider
+from ._value import Lazy, apply, array_repr, call, readonly, slot_setters, wider
 from .errors import FrameMismatchError, NotARotationError, ShapeError, SingularMatrixError, XyzwError, format_indices
 from .rotation import Rotation
 from .vector import Homogeneous, Normal, Point, Vector
@@ -144,18 +144,15 @@ class Decomposition(NamedTuple):
         return out
 
 
-class Transform(Frozen):
+class Transform(Lazy):
     """A batch of 4x4 affine transforms ``[[L, t], [0, 0, 0, 1]]``.
 
     Invariants: ``matrix.shape == (*shape, 4, 4)``; the last row is exactly
     ``0 0 0 1``; ``kind`` describes every element.
     """
 
-    # a single float64 transform keeps its 16 entries (row-major) as Python floats (``_c``)
-    # and makes the array (``_a``) only when asked: the scalar path makes no array per operation
-    __slots__ = ("_a", "_c", "frm", "kind", "to")
-    _a: Any
-    _c: tuple[float, ...] | None
+    __slots__ = ("frm", "kind", "to")
+    TRAILING = (4, 4)
     kind: TransformKind
     to: str | None
     frm: str | None
@@ -168,12 +165,7 @@ class Transform(Frozen):
     def _trusted(cls, matrix: Any, kind: TransformKind, to: str | None = None, frm: str | None = None) -> Transform:
         """From trusted matrices ``(..., 4, 4)`` or, for one float64 transform, a tuple of its 16 floats."""
         obj = _new(cls)
-        if type(matrix) is tuple:
-            _set_a(obj, None)
-            _set_c(obj, matrix)
-        else:
-            _set_a(obj, readonly(matrix))
-            _set_c(obj, single_components(matrix, (4, 4)))
+        obj._store(readonly(matrix))
         _set_kind(obj, kind)
         _set_to(obj, to)
         _set_frm(obj, frm)
@@ -182,11 +174,7 @@ class Transform(Frozen):
     @property
     def matrix(self) -> Any:
         """The matrices ``(*shape, 4, 4)``, last row ``0 0 0 1`` (read-only)."""
-        a = self._a
-        if a is None:
-            a = packed(self._c, (4, 4))
-            _set_a(self, a)
-        return a
+        return self._data()
 
     _arr = matrix
 
@@ -561,7 +549,7 @@ class Transform(Frozen):
 
 
 _new = object.__new__
-_set_a, _set_c, _set_kind, _set_to, _set_frm = slot_setters(Transform, "_a", "_c", "kind", "to", "frm")
+_set_kind, _set_to, _set_frm = slot_setters(Transform, "kind", "to", "frm")
 _F64 = np.dtype(np.float64)
 
 

@@ -25,7 +25,7 @@ import numpy as np
 from . import _checks
 from ._kernels import num
 from ._kernels import vec as _vec
-from ._value import Frozen, apply, array_repr, call, join_frames, packed, readonly, single_components, slot_setters
+from ._value import Lazy, apply, array_repr, call, join_frames, readonly, single_components, slot_setters
 from .errors import DegenerateInputError, PointAtInfinityError, format_indices
 
 T = TypeVar("T", bound="_Triple")
@@ -52,15 +52,12 @@ def _components_to_array(args: tuple[Any, ...], name: str, k: int) -> Any:
     return out
 
 
-class _Triple(Frozen):
+class _Triple(Lazy):
     """A batch of 3-component values with an optional frame tag."""
 
-    # a single float64 value keeps its components as Python floats (``_c``) and makes
-    # its array (``_a``) only when asked: the scalar path makes no array per operation
-    __slots__ = ("_a", "_c", "frame")
-    _a: Any
-    _c: tuple[float, float, float] | None
+    __slots__ = ("frame",)
     frame: str | None
+    TRAILING = (3,)
 
     def __init__(self, *components: Any, frame: str | None = None) -> None:
         if len(components) == 3:
@@ -75,23 +72,14 @@ class _Triple(Frozen):
     def _trusted(cls: type[T], array: Any, frame: str | None = None) -> T:
         """A value from a trusted array ``(..., 3)`` or, for one float64 value, a tuple of its floats."""
         obj = _new(cls)
-        if type(array) is tuple:
-            _set_a(obj, None)
-            _set_c(obj, array)
-        else:
-            _set_a(obj, array)
-            _set_c(obj, single_components(array, (3,)))
+        obj._store(array)
         _set_frame(obj, frame)
         return obj
 
     @property
     def array(self) -> Any:
         """The values as an array ``(*shape, 3)`` (read-only)."""
-        a = self._a
-        if a is None:
-            a = packed(self._c, (3,))
-            _set_a(self, a)
-        return a
+        return self._data()
 
     _arr = array
 
@@ -148,7 +136,7 @@ class _Triple(Frozen):
 
 
 _new = object.__new__
-_set_a, _set_c, _set_frame = slot_setters(_Triple, "_a", "_c", "frame")
+(_set_frame,) = slot_setters(_Triple, "frame")
 _F64 = np.dtype(np.float64)
 
 
@@ -302,7 +290,7 @@ class Point(_Triple):
         return Homogeneous._trusted(_append_w(self.array, 1.0))
 
 
-class Homogeneous(Frozen):
+class Homogeneous(Lazy):
     """Homogeneous coordinates (x, y, z, w): a point for w ≠ 0, a direction for w = 0.
 
     The perspective divide maps (x, y, z, w) to the point (x/w, y/w, z/w).
@@ -312,10 +300,8 @@ class Homogeneous(Frozen):
     Point([1., 2., 3.])
     """
 
-    # like _Triple: one float64 value keeps its floats (``_c``), its array (``_a``) is made when asked
-    __slots__ = ("_a", "_c")
-    _a: Any
-    _c: tuple[float, float, float, float] | None
+    __slots__ = ()
+    TRAILING = (4,)
 
     def __init__(self, *components: Any) -> None:
         a = _components_to_array(components, "homogeneous", 4)
@@ -325,22 +311,13 @@ class Homogeneous(Frozen):
     def _trusted(cls, array: Any) -> Homogeneous:
         """From a trusted array ``(..., 4)`` or, for one float64 value, a tuple of its floats."""
         obj = _new(cls)
-        if type(array) is tuple:
-            _set_h_a(obj, None)
-            _set_h_c(obj, array)
-        else:
-            _set_h_a(obj, array)
-            _set_h_c(obj, single_components(array, (4,)))
+        obj._store(array)
         return obj
 
     @property
     def array(self) -> Any:
         """The coordinates as an array ``(*shape, 4)`` (read-only)."""
-        a = self._a
-        if a is None:
-            a = packed(self._c, (4,))
-            _set_h_a(self, a)
-        return a
+        return self._data()
 
     _arr = array
 
@@ -379,9 +356,6 @@ class Homogeneous(Frozen):
 
     def __repr__(self) -> str:
         return array_repr("Homogeneous", self.array)
-
-
-_set_h_a, _set_h_c = slot_setters(Homogeneous, "_a", "_c")
 
 
 def _append_w(a: Any, w: float) -> Any:

@@ -125,16 +125,26 @@ def _is_array(p: Any) -> bool:
     return isinstance(p, (_NDARRAY, np.generic)) or hasattr(p, "shape")
 
 
+def apply_array(kernel: Any, value: Any, shape: tuple[int, ...]) -> Any:
+    """``kernel`` on one value, as a read-only array ``(*value.shape, *shape)``: :func:`apply` without its
+    keyword handling, for the single-value results that are arrays (a rotation's matrix)."""
+    c = value._c
+    if c is not None:
+        res = kernel(c)
+        return _NDARRAY(shape, _F64, _packer(len(res))(*res))
+    return call(kernel, value._arr, trailing=shape)
+
+
 def apply(kernel: Any, *values: Any, out: str = "vec", trailing: tuple[int, ...] | None = None,
-          matrix: tuple[bool, ...] | None = None, as_array: bool = False, **params: Any) -> Any:  # fmt: skip
+          matrix: tuple[bool, ...] | None = None, **params: Any) -> Any:  # fmt: skip
     """:func:`call` on xyzw values rather than arrays (each has ``_c`` and ``_arr``).
 
     Single float64 values carry their components as Python floats (``_c``):
     then the kernel runs on them directly and a ``"vec"`` result comes back
     as the tuple of floats, which the caller's ``_trusted`` keeps as the new
-    value's components — no NumPy array is made per operation (``as_array``
-    asks for the read-only array of shape ``trailing`` instead). Otherwise
-    this is ``call`` on the values' arrays (``trailing`` and ``matrix`` as there).
+    value's components — no NumPy array is made per operation (results that
+    are arrays: :func:`apply_array`). Otherwise this is ``call`` on the
+    values' arrays (``trailing`` and ``matrix`` as there).
     """
     n = len(values)
     comps: tuple[Any, ...] | None
@@ -151,17 +161,11 @@ def apply(kernel: Any, *values: Any, out: str = "vec", trailing: tuple[int, ...]
     if comps is not None and out != "bool" and (not params or not any(_is_array(p) for p in params.values())):
         res = kernel(*comps, **params)
         if out == "vec":
-            if not as_array:
-                return res
-            try:
-                return _NDARRAY(trailing or (len(res),), _F64, _packer(len(res))(*res))
-            except (struct.error, TypeError):
-                pass
-        else:
-            try:
-                return _NDARRAY((), _F64, _packer(1)(res))
-            except (struct.error, TypeError):
-                pass
+            return res
+        try:
+            return _NDARRAY((), _F64, _packer(1)(res))
+        except (struct.error, TypeError):
+            pass
     return call(kernel, *(v._arr for v in values), out=out, trailing=trailing, matrix=matrix, **params)
 
 

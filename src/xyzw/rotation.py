@@ -18,7 +18,7 @@ from . import _checks, _lift, linalg
 from ._kernels import mat as _mat
 from ._kernels import num
 from ._kernels import quat as _q
-from ._value import Lazy, apply, array_repr, call, readonly, slot_setters, wider
+from ._value import Lazy, apply, apply_array, array_repr, call, readonly, slot_setters, wider
 from .errors import DegenerateInputError, FrameMismatchError, NotARotationError, ShapeError, format_indices
 from .vector import Point, Vector
 
@@ -257,7 +257,7 @@ class Rotation(Lazy):
 
     def as_matrix(self) -> Any:
         """Rotation matrices ``(..., 3, 3)``."""
-        return apply(_q.to_matrix, self, trailing=(3, 3), as_array=True)
+        return apply_array(_q.to_matrix, self, (3, 3))
 
     def as_transform(self) -> Transform:
         from .transform import Transform

@@ -175,8 +175,10 @@ def call(kernel: Any, *arrays: Any, out: str = "vec", trailing: tuple[int, ...] 
 
     ``out`` is ``"vec"`` (a tuple of components -> ``(..., k)``), ``"scalar"``
     (one component -> batch shape) or ``"bool"``; ``matrix[i]`` marks inputs
-    given as ``(..., n, n)``. Large NumPy batches run as one fused loop
-    (:mod:`xyzw._fused`) when numba is installed; the numbers are the same.
+    given as ``(..., n, n)``. One float64 value runs on Python floats;
+    large NumPy batches run as one fused loop (:mod:`xyzw._fused`) when numba
+    is installed, else a cache-sized block at a time
+    (:func:`xyzw._lift.run_blocked`); the numbers are the same on every path.
     ``traced=True`` runs a single value through the kernel traced into one
     plain-Python function: worth it for long kernels (the 4x4 inverse), not
     for short ones, where looking it up costs more than it saves.

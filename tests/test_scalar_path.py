@@ -108,3 +108,12 @@ def test_three_floats_build_a_vector_without_numpy_and_non_finite_ones_still_rai
         xw.Point(float("inf"), 0.0, 0.0)
     assert xw.Vector(1, 2, 3).array.dtype == np.float64
     assert xw.Vector(np.float32(1), np.float32(2), np.float32(3)).dtype == np.float32
+
+
+def test_values_copy_as_themselves():
+    import copy
+
+    values = [xw.Vector(1.0, 2.0, 3.0), xw.Point(np.zeros((4, 3))), _rot(3), _transform(4), xw.Homogeneous(1.0, 2.0, 3.0, 1.0)]
+    for v in values:
+        assert copy.copy(v) is v and copy.deepcopy(v) is v
+        assert copy.deepcopy([v, v])[0] is v

@@ -26,6 +26,12 @@ class Frozen:
         for k, v in fields.items():
             object.__setattr__(self, k, v)
 
+    def __copy__(self) -> Any:
+        return self  # immutable, over read-only arrays: a copy would be indistinguishable
+
+    def __deepcopy__(self, memo: dict[int, Any]) -> Any:
+        return self
+
 
 def slot_setters(cls: type, *names: str) -> tuple[Any, ...]:
     """The setters of ``cls``'s slots ``names``: building a value by them skips Frozen's ``__setattr__``

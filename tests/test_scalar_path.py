@@ -1,4 +1,4 @@
-"""The scalar path: a single float64 value computes on Python floats and makes no array per operation."""
+"""The scalar path (a single float64 value computes on Python floats, no array per operation) and the values' copy and pickle protocols."""
 
 from __future__ import annotations
 
@@ -117,3 +117,30 @@ def test_values_copy_as_themselves():
     for v in values:
         assert copy.copy(v) is v and copy.deepcopy(v) is v
         assert copy.deepcopy([v, v])[0] is v
+
+
+def test_values_pickle_round_trip_immutable_and_exact():
+    import pickle
+
+    values = [
+        xw.Vector(1.0, 2.0, 3.0), xw.Point(np.arange(12.0).reshape(4, 3), frame="world"), xw.Normal(0.0, 0.0, 1.0),
+        xw.Rotation.random(3, rng=1).with_frames("a", "b"), _rot(5), _transform(6), xw.Homogeneous(1.0, 2.0, 3.0, 1.0),
+        xw.Euler([0.1, 0.2, 0.3], "ZYX", frame="intrinsic"), xw.Quaternion(1.0, 2.0, 3.0, 4.0),
+        xw.Camera.look_at([1.0, 2.0, 3.0], [0.0, 0.0, 0.0], [0.0, 1.0, 0.0], forward="-z"),
+        xw.Projection.perspective(1.0, 1.5, 0.1, 100.0, forward="-z", depth_range=(-1, 1)),
+    ]  # fmt: skip
+    for v in values:
+        w = pickle.loads(pickle.dumps(v))
+        assert type(w) is type(v) and repr(w) == repr(v)
+        for name in ("array", "wxyz", "matrix", "angles"):
+            a = getattr(v, name, None)
+            if isinstance(a, np.ndarray):
+                b = getattr(w, name)
+                np.testing.assert_array_equal(b, a)
+                assert b.dtype == a.dtype and not b.flags.writeable
+        for name in ("frame", "to", "frm", "kind", "seq"):
+            assert getattr(w, name, None) == getattr(v, name, None)
+        with pytest.raises(AttributeError):
+            w.frame = "elsewhere"
+    single = pickle.loads(pickle.dumps(xw.Vector(1.0, 2.0, 3.0) + xw.Vector(1.0, 1.0, 1.0)))
+    assert single._c == (2.0, 3.0, 4.0) and (single + single)._a is None

@@ -32,6 +32,25 @@ class Frozen:
     def __deepcopy__(self, memo: dict[int, Any]) -> Any:
         return self
 
+    def __reduce__(self) -> tuple[Any, tuple[Any, ...]]:
+        """Pickle by the slots (``setattr`` is refused, so the default protocol cannot restore them)."""
+        state = {}
+        for klass in type(self).__mro__:
+            for name in vars(klass).get("__slots__", ()):
+                try:
+                    state[name] = object.__getattribute__(self, name)
+                except AttributeError:
+                    continue
+        return _rebuild, (type(self), state)
+
+
+def _rebuild(cls: type, state: dict[str, Any]) -> Any:
+    """A value back from its pickled slots; its NumPy arrays read-only again (unpickled arrays are writeable)."""
+    obj: Any = object.__new__(cls)
+    for name, value in state.items():
+        object.__setattr__(obj, name, readonly(value) if isinstance(value, np.ndarray) else value)
+    return obj
+
 
 def slot_setters(cls: type, *names: str) -> tuple[Any, ...]:
     """The setters of ``cls``'s slots ``names``: building a value by them skips Frozen's ``__setattr__``

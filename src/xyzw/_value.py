@@ -137,10 +137,21 @@ class Lazy(Frozen):
         """The array, made from the floats on first use."""
         a = self._a
         if a is None:
-            c: Any = self._c
-            a = _NDARRAY(self.TRAILING, _F64, _packer(len(c))(*c))
+            a = packed(self._c, self.TRAILING)
             _set_lazy_a(self, a)
         return a
+
+    @property
+    def shape(self) -> tuple[int, ...]:
+        """The batch shape (``()`` for a single value)."""
+        if self._c is not None:
+            return ()
+        a = self._data()
+        return tuple(a.shape[: a.ndim - len(self.TRAILING)])
+
+    @property
+    def dtype(self) -> Any:
+        return _F64 if self._c is not None else self._data().dtype
 
 
 _set_lazy_a, _set_lazy_c = slot_setters(Lazy, "_a", "_c")
@@ -226,11 +237,8 @@ def call(kernel: Any, *arrays: Any, out: str = "vec", trailing: tuple[int, ...] 
                 else:
                     comps = None
                     break
-        if comps is not None and params:
-            for v in params.values():
-                if isinstance(v, (_NDARRAY, np.generic)) or hasattr(v, "shape"):
-                    comps = None
-                    break
+        if comps is not None and params and any(_is_array(v) for v in params.values()):
+            comps = None
         if comps is not None:
             res = _scalar(kernel, comps, params) if traced else kernel(*comps, **params)
             try:

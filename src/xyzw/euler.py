@@ -31,7 +31,7 @@ from .rotation import Rotation
 
 _AXES = {"X": 0, "Y": 1, "Z": 2}
 FRAMES = ("intrinsic", "extrinsic")
-_PARSED: dict[str, tuple[str, tuple[int, int, int]]] = {}  # valid sequences as given (at most 2 x 12 x 8 spellings)
+_PARSED: dict[str, tuple[str, tuple[int, int, int]]] = {}  # valid sequences as given (at most 12 sequences x 8 letter cases)
 
 
 def parse_seq(seq: Any) -> tuple[str, tuple[int, int, int]]:

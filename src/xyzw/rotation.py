@@ -281,14 +281,6 @@ class Rotation(Lazy):
         return Euler.from_rotation(self, seq, frame=frame)
 
     # --- batch ------------------------------------------------------------------
-    @property
-    def shape(self) -> tuple[int, ...]:
-        return () if self._c is not None else tuple(self.wxyz.shape[:-1])
-
-    @property
-    def dtype(self) -> Any:
-        return _F64 if self._c is not None else self.wxyz.dtype
-
     def __len__(self) -> int:
         if not self.shape:
             raise TypeError("a single Rotation (batch shape ()) has no len()")
@@ -448,7 +440,6 @@ class Rotation(Lazy):
 
 
 _new = object.__new__
-_F64 = np.dtype(np.float64)
 _set_to, _set_frm = slot_setters(Rotation, "to", "frm")
 
 

@@ -313,14 +313,6 @@ class Transform(Lazy):
 
     # --- accessors ------------------------------------------------------
     @property
-    def shape(self) -> tuple[int, ...]:
-        return () if self._c is not None else tuple(self.matrix.shape[:-2])
-
-    @property
-    def dtype(self) -> Any:
-        return _F64 if self._c is not None else self.matrix.dtype
-
-    @property
     def linear(self) -> Any:
         """The linear part L, ``(..., 3, 3)``."""
         return self.matrix[..., :3, :3]
@@ -380,8 +372,10 @@ class Transform(Lazy):
 
     # --- algebra ------------------------------------------------------------
     def __matmul__(self, other: Any) -> Any:
-        if type(other) is Homogeneous and self._c is not None and other._c is not None:  # the scalar path, first
-            return Homogeneous._trusted(apply(_aff.apply_homogeneous, self, other))
+        if isinstance(other, Homogeneous):  # first: the cheapest dispatch for the scalar path
+            if self._c is not None and other._c is not None:
+                return Homogeneous._trusted(apply(_aff.apply_homogeneous, self, other))
+            return Homogeneous._trusted(self._apply_h(other.array))
         if isinstance(other, Rotation):
             other = Transform.from_rotation(other).with_frames(other.to, other.frm)
         if isinstance(other, Transform):
@@ -392,8 +386,6 @@ class Transform(Lazy):
             return Normal._trusted(self._apply_normals(other.array), self._check_frame(other))
         if isinstance(other, Vector):
             return Vector._trusted(self._apply_to(_aff.apply_vector, other), self._check_frame(other))
-        if isinstance(other, Homogeneous):
-            return Homogeneous._trusted(self._apply_h(other.array))
         if isinstance(other, (np.ndarray, list, tuple)) or hasattr(other, "__array_namespace__"):
             a = _checks.float_array(other, "other")
             if a.ndim >= 1 and a.shape[-1] == 3:
@@ -550,7 +542,6 @@ class Transform(Lazy):
 
 _new = object.__new__
 _set_kind, _set_to, _set_frm = slot_setters(Transform, "kind", "to", "frm")
-_F64 = np.dtype(np.float64)
 
 
 def _apply_normal(m: Any, n: Any) -> Any:

@@ -95,15 +95,6 @@ class _Triple(Lazy):
     def z(self) -> Any:
         return self.array[..., 2]
 
-    @property
-    def shape(self) -> tuple[int, ...]:
-        """The batch shape (``()`` for a single value)."""
-        return () if self._c is not None else tuple(self.array.shape[:-1])
-
-    @property
-    def dtype(self) -> Any:
-        return _F64 if self._c is not None else self.array.dtype
-
     def __len__(self) -> int:
         if not self.shape:
             raise TypeError(f"a single {type(self).__name__} (batch shape ()) has no len()")
@@ -137,7 +128,6 @@ class _Triple(Lazy):
 
 _new = object.__new__
 (_set_frame,) = slot_setters(_Triple, "frame")
-_F64 = np.dtype(np.float64)
 
 
 def _scalar(s: Any) -> Any:
@@ -199,9 +189,7 @@ class Vector(_Triple):
 
     def normalized(self: T) -> T:
         """v / ‖v‖; a zero vector raises :class:`DegenerateInputError`."""
-        c = self._c
-        if c is None or not any(c):
-            _require_nonzero(self, type(self).__name__.lower())
+        _require_nonzero(self, None)
         return type(self)._trusted(apply(_vec.normalize, self), self.frame)
 
     def angle_to(self, other: Vector) -> Any:
@@ -322,10 +310,6 @@ class Homogeneous(Lazy):
     _arr = array
 
     @property
-    def shape(self) -> tuple[int, ...]:
-        return () if self._c is not None else tuple(self.array.shape[:-1])
-
-    @property
     def xyz(self) -> Any:
         return self.array[..., :3]
 
@@ -381,8 +365,12 @@ def _distance(a: Any, b: Any) -> Any:
     return _vec.norm(_vec.sub(a, b))
 
 
-def _require_nonzero(value: Any, name: str) -> None:
-    """``value`` (a vector or an array ``(..., 3)``) has no zero-length element."""
+def _require_nonzero(value: Any, name: str | None) -> None:
+    """``value`` (a vector or an array ``(..., 3)``) has no zero-length element; ``name`` None names it by its type."""
+    if name is None:
+        if isinstance(value, _Triple) and value._c is not None and any(value._c):
+            return  # the common case, before spelling the name
+        name = type(value).__name__.lower()
     if isinstance(value, _Triple):
         c = value._c
         if c is not None:  # the scalar fast path

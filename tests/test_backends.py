@@ -381,7 +381,20 @@ def test_blocked_public_operations_match_the_whole_array_path(monkeypatch):
     assert blocked[4].dtype == np.float32 and blocked[6].dtype == np.float32  # computed in float64, rounded once
 
 
-def test_fused_loops_are_vectorised():
+def _euler_zyx(q):
+    return quat.to_euler(q, (2, 1, 0), True, 5e-15)[:3]
+
+
+@pytest.mark.parametrize(
+    "kernel, reference",
+    [
+        (quat.normalize, lambda q: q / np.linalg.norm(q, axis=-1, keepdims=True)),
+        # four atan2 and two hypot: libm's are scalar calls, the fused loops' own are branch-free
+        (_euler_zyx, lambda q: np.stack(_euler_zyx(tuple(q.T)), axis=-1)),
+    ],
+    ids=["normalize", "to_euler"],
+)
+def test_fused_loops_are_vectorised(kernel, reference):
     """The loops read and write with compile-time strides, which LLVM turns into SIMD code."""
     pytest.importorskip("numba")
     import platform
@@ -391,12 +404,41 @@ def test_fused_loops_are_vectorised():
     if platform.machine().lower() not in ("x86_64", "amd64"):
         pytest.skip("the SIMD check reads x86-64 LLVM IR")
     q = np.random.default_rng(12).standard_normal((64, 4))
-    mod, width, _scalar_out = _fused.compiled(quat.normalize, (4,), (False,), {}, (), (1,))
+    q /= np.linalg.norm(q, axis=-1, keepdims=True)
+    mod, width, _scalar_out = _fused.compiled(kernel, (4,), (False,), {}, (), (1,))
     ns: dict = {}
     src = Path(mod.__file__).read_text().replace("cache=True", "cache=False")  # numba cannot inspect cached code
     exec(compile(src, "fused_loop", "exec"), ns)
     out = np.empty((64, width))
-    ns["serial"](q, out)
-    ir = "".join(ns["serial"].inspect_llvm().values())
+    ns["loop"](q, out)
+    ir = "".join(ns["loop"].inspect_llvm().values())
     assert " x double>" in ir  # vector registers of doubles
-    np.testing.assert_allclose(out, q / np.linalg.norm(q, axis=-1, keepdims=True), rtol=1e-15)
+    assert "@atan2" not in ir and "@hypot" not in ir
+    np.testing.assert_allclose(out, reference(q), rtol=1e-14, atol=1e-15)
+
+
+def test_large_batches_run_in_spans_that_agree_with_one_loop(monkeypatch):
+    """Batches past XYZW_FUSED_PARALLEL_MIN run the same loop in one span per core, bit for bit."""
+    pytest.importorskip("numba")
+    from xyzw import _fused
+
+    q = np.random.default_rng(13).standard_normal((30_001, 4))
+    one = np.asarray(_fused.run(quat.mul, (q, q[:1]), {}))
+    calls = []
+    original = _fused._spread
+
+    def spy(loop, flat, strides, out):
+        def counted(*args):
+            calls.append(args[-1].shape[0])
+            return loop(*args)
+
+        return original(counted, flat, strides, out)
+
+    monkeypatch.setattr(_fused, "_PARALLEL_MIN", 1000)
+    monkeypatch.setattr(_fused, "_threads", lambda: 3)
+    monkeypatch.setattr(_fused, "_spread", spy)
+    monkeypatch.setattr(_fused, "_pool", [])
+    spans = np.asarray(_fused.run(quat.mul, (q, q[:1]), {}))
+    assert sorted(calls) == [10_000, 10_000, 10_001]
+    np.testing.assert_array_equal(spans, one)
+    assert len(_fused._pool) == 1 and _fused._pool[0]._max_workers == 2

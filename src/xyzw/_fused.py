@@ -2,8 +2,8 @@
 
 A kernel is traced once (:mod:`xyzw._trace`) into straight-line code; the code
 is written into a module in the cache folder and compiled by numba into a
-loop over the batch (``prange`` for large batches), with numba's on-disk
-cache, so later processes load it instead of compiling. The kernel source
+loop over the batch, with numba's on-disk cache, so later processes load it
+instead of compiling; large batches run that loop in one span per core. The kernel source
 stays the only statement of each formula; tests assert both paths agree.
 
 NumPy batches of at least ``XYZW_FUSED_MIN`` elements (default 20,000) take
@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import hashlib
 import importlib.util
+import inspect
 import os
 import sys
 import threading
@@ -26,9 +27,8 @@ import numpy as np
 from ._trace import Tracer, literal, trace
 
 _state = {"enabled": os.environ.get("XYZW_FUSED", "1") != "0", "min": int(os.environ.get("XYZW_FUSED_MIN", "20000"))}
-# every core from this size on (measured on two cores: twice as fast from 20,000 elements); only from the
-# main thread, so that Dask's and the user's own worker threads neither oversubscribe the cores nor nest
-# numba's thread pool (its fallback "workqueue" layer is not thread-safe)
+# every core (numba's thread count) from this size on, in spans of at least half of it; only from the main
+# thread, so that Dask's and the user's own worker threads do not oversubscribe the cores
 _PARALLEL_MIN = int(os.environ.get("XYZW_FUSED_PARALLEL_MIN", "50000"))
 _programs: dict[Any, Any] = {}
 _unfusable: set[Any] = set()
@@ -67,6 +67,22 @@ def _key(kernel: Any, widths: tuple[int, ...], bare: tuple[bool, ...], static: d
     return (code, cells, widths, bare, tuple(sorted(static.items())), names)
 
 
+_vector_src: list[str] = []
+
+
+def _vector_math(body: list[str]) -> tuple[str, list[str]]:
+    """The branch-free atan2 and hypot (:mod:`xyzw._vector_math`) as module source, and the body calling them."""
+    from . import _vector_math as vm
+
+    if not _vector_src:
+        _vector_src.append("".join(f'@numba.njit(inline="always")\n{inspect.getsource(f)}\n\n' for f in vm.FUNCTIONS.values()))
+    calls = [f"math.{name}(" for name in vm.FUNCTIONS]
+    used = any(c in line for line in body for c in calls)
+    for name in vm.FUNCTIONS:
+        body = [line.replace(f"math.{name}(", f"{name}(") for line in body]
+    return (_vector_src[0] if used else ""), body
+
+
 def _codegen(prog: Any, in_names: list[list[str]], out: Any, strides: tuple[int, ...]) -> tuple[str, int, bool]:
     outs = out if isinstance(out, tuple) else (out,)
     refs = []
@@ -86,19 +102,17 @@ def _codegen(prog: Any, in_names: list[list[str]], out: Any, strides: tuple[int,
     ]
     body += prog.lines
     body += [f"of[{len(refs)} * i + {j}] = {r}" for j, r in enumerate(refs)]
-    inner = "".join(f"            {line}\n" for line in body)
-    flats = "".join(f"        f{i} = x{i}.reshape(-1)\n" for i in range(n_in)) + "        of = out.reshape(-1)\n"
+    helpers, body = _vector_math(body)
+    inner = "".join(f"        {line}\n" for line in body)
+    flats = "".join(f"    f{i} = x{i}.reshape(-1)\n" for i in range(n_in)) + "    of = out.reshape(-1)\n"
     src = (
         "import math\n\nimport numba\n\n\n"
-        "def _make(parallel):\n"
-        "    rng = numba.prange if parallel else range\n\n"
-        '    @numba.njit(cache=True, error_model="numpy", parallel=parallel, nogil=True)\n'
-        f"    def loop({args}, out):\n"
+        f"{helpers}"
+        '@numba.njit(cache=True, error_model="numpy", nogil=True)\n'
+        f"def loop({args}, out):\n"
         f"{flats}"
-        "        for i in rng(out.shape[0]):\n"
-        f"{inner}\n"
-        "    return loop\n\n\n"
-        "serial = _make(False)\nparallel = _make(True)\n"
+        "    for i in range(out.shape[0]):\n"
+        f"{inner}"
     )
     return src, len(refs), not isinstance(out, tuple)
 
@@ -123,6 +137,41 @@ def _module(src: str) -> Any:
     return mod
 
 
+_pool: list[Any] = []
+
+
+def _threads() -> int:
+    return max(1, int(getattr(_numba.config, "NUMBA_NUM_THREADS", 1) or 1))
+
+
+def _spread(loop: Any, flat: list[Any], strides: tuple[int, ...], out: Any) -> None:
+    """Run the loop over ``out``'s rows, in one contiguous span per core for large batches.
+
+    The spans run the same serial loop (it releases the GIL), so each is the
+    vectorised code: numba's ``prange`` version of a large kernel was not
+    vectorised and ran slower on two cores than the serial loop on one.
+    """
+    n = out.shape[0]
+    k = min(_threads(), n // max(1, _PARALLEL_MIN // 2))
+    if n < _PARALLEL_MIN or k < 2 or threading.current_thread() is not threading.main_thread():
+        loop(*flat, out)
+        return
+    if not _pool:
+        from concurrent.futures import ThreadPoolExecutor
+
+        _pool.append(ThreadPoolExecutor(max_workers=_threads() - 1, thread_name_prefix="xyzw-fused"))
+    cuts = [n * c // k for c in range(k + 1)]
+
+    def span(c: int) -> None:
+        lo, hi = cuts[c], cuts[c + 1]
+        loop(*(x[lo:hi] if st else x for x, st in zip(flat, strides, strict=True)), out[lo:hi])
+
+    futures = [_pool[0].submit(span, c) for c in range(1, k)]
+    span(0)
+    for f in futures:
+        f.result()
+
+
 def compiled(
     kernel: Any,
     widths: tuple[int, ...],
@@ -131,7 +180,7 @@ def compiled(
     dyn_names: tuple[str, ...],
     strides: tuple[int, ...],
 ) -> tuple[Any, int, bool]:
-    """(module with serial/parallel loops, output width, scalar output) for a kernel signature and stride pattern."""
+    """(module with the loop, output width, scalar output) for a kernel signature and stride pattern."""
     key = (_key(kernel, widths, bare, static, dyn_names), strides)
     hit = _programs.get(key)
     if hit is not None:
@@ -167,9 +216,7 @@ def run(kernel: Any, arrays: tuple[Any, ...], params: dict[str, Any], matrix: tu
     try:
         mod, width, scalar_out = compiled(kernel, tuple(widths), tuple(bare), static, tuple(dyn), tuple(strides))
         out = np.empty((n, width))
-        parallel = n >= _PARALLEL_MIN and threading.current_thread() is threading.main_thread()
-        loop = mod.parallel if parallel else mod.serial
-        loop(*flat, out)
+        _spread(mod.loop, flat, strides, out)
     except MemoryError:
         raise
     except Exception:  # a kernel numba cannot compile, or an unwritable cache: the component path gives the same numbers

@@ -19,6 +19,7 @@ import inspect
 import os
 import sys
 import threading
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
@@ -144,7 +145,7 @@ def _threads() -> int:
     return max(1, int(getattr(_numba.config, "NUMBA_NUM_THREADS", 1) or 1))
 
 
-def _spread(loop: Any, flat: list[Any], strides: tuple[int, ...], out: Any) -> None:
+def _spread(loop: Any, flat: list[Any], strides: Sequence[int], out: Any) -> None:
     """Run the loop over ``out``'s rows, in one contiguous span per core for large batches.
 
     The spans run the same serial loop (it releases the GIL), so each is the

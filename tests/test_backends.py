@@ -84,6 +84,7 @@ KERNELS = {
     "quat.sandwich": (quat.sandwich, [(4,), (3,)]),
     "quat.to_matrix": (quat.to_matrix, [("q",)]),
     "quat.from_matrix": (quat.from_matrix, [("rot",)]),
+    "quat.from_matrix_checked": (lambda m: quat.from_matrix_checked(m, 1e-14), [("rot",)]),
     "quat.angle": (quat.angle, [("q",)]),
     "quat.canonical": (quat.canonical, [(4,)]),
     "quat.to_axis_angle": (lambda q: quat.to_axis_angle(q)[0], [("q",)]),

@@ -143,6 +143,27 @@ def test_from_matrix_assume_valid_skips_checks_but_agrees_on_rotations():
     assert xw.Rotation.from_matrix(2 * r.as_matrix(), assume_valid=True).shape == (50,)  # no check: garbage in, no error
 
 
+@pytest.mark.parametrize("n", [30, 30_000])  # the blocked and the fused path
+def test_from_matrix_one_pass_and_checked_path_agree_element_by_element(n, dtype):
+    """A batch mixing exact rotations, creep to project, a refusal and a NaN gives what each matrix gives alone."""
+    rng = np.random.default_rng(21)
+    m = xw.Rotation.random(n, rng=rng).as_matrix().astype(dtype)
+    crept = m.copy()
+    crept[::7] *= 1 + 100 * np.finfo(dtype).eps  # drifted: within the tolerance, projected by SVD
+    got = xw.Rotation.from_matrix(crept).wxyz
+    for i in (0, 1, 7, n - 1):
+        np.testing.assert_array_equal(got[i], xw.Rotation.from_matrix(crept[i]).wxyz)
+    assert np.all(np.abs(np.linalg.norm(got.astype(np.float64), axis=-1) - 1) <= 8 * np.finfo(dtype).eps)
+    bad = m.copy()
+    bad[n // 2] *= 2
+    with pytest.raises(xw.NotARotationError, match=rf"batch index \[{n // 2}\]"):
+        xw.Rotation.from_matrix(bad)
+    bad = m.copy()
+    bad[n - 2, 1, 1] = np.nan
+    with pytest.raises(xw.NonFiniteError, match=rf"batch index \[{n - 2}\]"):
+        xw.Rotation.from_matrix(bad)
+
+
 def test_long_chains_of_products_stay_unit(dtype):
     # each product rounds; the renormalisation keeps ‖q‖ = 1 to 8·eps however long the chain
     r = xw.Rotation.random(500, rng=3, dtype=dtype)

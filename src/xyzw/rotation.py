@@ -139,7 +139,9 @@ class Rotation(Lazy):
         ``assume_valid=True`` skips the checks (and the projection) for data
         known to be rotations — for hot loops; anything else gives garbage.
         """
-        a = _checks.float_array(m, "matrix", (3, 3), keep=False)
+        a = _checks.float_array(m, "matrix", (3, 3), keep=False, finite=False)
+        if not isinstance(a, np.ndarray):
+            _checks.check_finite(a, "matrix", 2)
         if assume_valid:
             return cls._trusted(call(_q.from_matrix, a, matrix=(True,)))
         if _checks.is_dask(a):  # per chunk of whole matrices, checked when computed
@@ -151,6 +153,14 @@ class Rotation(Lazy):
             return cls._trusted(map_matrices(a, per_chunk, (4,)))
         if not isinstance(a, np.ndarray):
             return cls._trusted(_from_foreign_matrix(a, orthonormalize, atol))
+        if a.size > 9:
+            # one pass validates and converts the common case, a rotation to 16 eps; anything else (creep to
+            # project, a matrix to refuse, non-finite entries) comes out NaN and takes the path below
+            q = call(_q.from_matrix_checked, a, tol=16 * _checks.eps(a.dtype), matrix=(True,))
+            with np.errstate(invalid="ignore"):
+                if np.isfinite(np.add.reduce(q[..., 0], axis=None)):
+                    return cls._trusted(q)
+        _checks.check_finite(a, "matrix", 2)
         host = a.astype(np.float64, copy=False)
         d, err = linalg.rotation_measures(host)  # huge entries measure as inf and are refused below
         _refuse_non_rotations(d, err, linalg._default_atol(a) if atol is None else float(atol), orthonormalize)

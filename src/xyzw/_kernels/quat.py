@@ -6,8 +6,10 @@ q and −q are the same rotation.
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
+from . import mat as _mat
 from . import num
 from . import vec as _vec
 
@@ -165,6 +167,16 @@ def from_matrix(m: tuple[Any, ...]) -> Q:
         for cw, cx, cy, cz in zip(cand_w, cand_x, cand_y, cand_z, strict=True)
     )
     return normalize(q)  # type: ignore[arg-type]
+
+
+def from_matrix_checked(m: tuple[Any, ...], tol: Any) -> Q:
+    """:func:`from_matrix` where det M > 0 and max |MᵀM − I| ≤ tol; NaN elsewhere.
+
+    One pass for the validation and the conversion: non-finite entries give NaN too.
+    """
+    d, err = _mat.rotation_check(m)
+    ok = (d > 0) & (err <= tol)
+    return tuple(num.where(ok, c, math.nan) for c in from_matrix(m))  # type: ignore[return-value]
 
 
 def vector_norm(q: Q) -> Any:

@@ -269,8 +269,10 @@ def test_fused_loops_agree_with_the_component_path(name):
     def wrapped(*xs):
         return kernel(*[x[0] if bare else x for x, bare in zip(xs, scalar, strict=True)])
 
-    fused = _fused.run(wrapped, tuple(inputs), {})
-    assert fused is not None
+    ran = _fused.run(wrapped, tuple(inputs), {})
+    assert ran is not None
+    fused, finite = ran
+    assert finite == bool(np.isfinite(fused).all())
     ref = flatten_n(wrapped(*[tuple(a[:, i] for i in range(a.shape[1])) for a in inputs]), n)
     np.testing.assert_allclose(fused.reshape(ref.shape), ref, rtol=1e-13, atol=1e-13)
 
@@ -424,7 +426,7 @@ def test_large_batches_run_in_spans_that_agree_with_one_loop(monkeypatch):
     from xyzw import _fused
 
     q = np.random.default_rng(13).standard_normal((30_001, 4))
-    one = np.asarray(_fused.run(quat.mul, (q, q[:1]), {}))
+    one = np.asarray(_fused.run(quat.mul, (q, q[:1]), {})[0])
     calls = []
     original = _fused._spread
 
@@ -439,7 +441,12 @@ def test_large_batches_run_in_spans_that_agree_with_one_loop(monkeypatch):
     monkeypatch.setattr(_fused, "_threads", lambda: 3)
     monkeypatch.setattr(_fused, "_spread", spy)
     monkeypatch.setattr(_fused, "_pool", [])
-    spans = np.asarray(_fused.run(quat.mul, (q, q[:1]), {}))
+    spans, finite = _fused.run(quat.mul, (q, q[:1]), {})
+    assert finite
     assert sorted(calls) == [10_000, 10_000, 10_001]
     np.testing.assert_array_equal(spans, one)
     assert len(_fused._pool) == 1 and _fused._pool[0]._max_workers == 2
+    zero = q.copy()
+    zero[-1] = 0.0  # 0/0 in the last span only: reported, with no pass over the result
+    out, finite = _fused.run(quat.normalize, (zero,), {})
+    assert not finite and np.isnan(out[-1]).all() and np.isfinite(out[:-1]).all()

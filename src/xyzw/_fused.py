@@ -103,6 +103,11 @@ def _codegen(prog: Any, in_names: list[list[str]], out: Any, strides: tuple[int,
     ]
     body += prog.lines
     body += [f"of[{len(refs)} * i + {j}] = {r}" for j, r in enumerate(refs)]
+    # r - r is 0 for a finite r and NaN for inf or NaN: an "or" over the batch, which LLVM vectorises, tells
+    # the callers that check their results whether any is non-finite without another pass over memory
+    traced_refs = [r for r, o in zip(refs, outs, strict=True) if isinstance(o, Tracer) and not o.boolean]
+    if traced_refs:
+        body += [f"nf = {' + '.join(f'({r} - {r})' for r in traced_refs)}", "bad = bad | (nf != nf)"]
     helpers, body = _vector_math(body)
     inner = "".join(f"        {line}\n" for line in body)
     flats = "".join(f"    f{i} = x{i}.reshape(-1)\n" for i in range(n_in)) + "    of = out.reshape(-1)\n"
@@ -112,8 +117,10 @@ def _codegen(prog: Any, in_names: list[list[str]], out: Any, strides: tuple[int,
         '@numba.njit(cache=True, error_model="numpy", nogil=True)\n'
         f"def loop({args}, out):\n"
         f"{flats}"
+        "    bad = False\n"
         "    for i in range(out.shape[0]):\n"
         f"{inner}"
+        "    return bad\n"
     )
     return src, len(refs), not isinstance(out, tuple)
 
@@ -145,32 +152,31 @@ def _threads() -> int:
     return max(1, int(getattr(_numba.config, "NUMBA_NUM_THREADS", 1) or 1))
 
 
-def _spread(loop: Any, flat: list[Any], strides: Sequence[int], out: Any) -> None:
+def _spread(loop: Any, flat: list[Any], strides: Sequence[int], out: Any) -> bool:
     """Run the loop over ``out``'s rows, in one contiguous span per core for large batches.
 
     The spans run the same serial loop (it releases the GIL), so each is the
     vectorised code: numba's ``prange`` version of a large kernel was not
     vectorised and ran slower on two cores than the serial loop on one.
+    Returns whether any output is non-finite.
     """
     n = out.shape[0]
     k = min(_threads(), n // max(1, _PARALLEL_MIN // 2))
     if n < _PARALLEL_MIN or k < 2 or threading.current_thread() is not threading.main_thread():
-        loop(*flat, out)
-        return
+        return bool(loop(*flat, out))
     if not _pool:
         from concurrent.futures import ThreadPoolExecutor
 
         _pool.append(ThreadPoolExecutor(max_workers=_threads() - 1, thread_name_prefix="xyzw-fused"))
     cuts = [n * c // k for c in range(k + 1)]
 
-    def span(c: int) -> None:
+    def span(c: int) -> bool:
         lo, hi = cuts[c], cuts[c + 1]
-        loop(*(x[lo:hi] if st else x for x, st in zip(flat, strides, strict=True)), out[lo:hi])
+        return bool(loop(*(x[lo:hi] if st else x for x, st in zip(flat, strides, strict=True)), out[lo:hi]))
 
     futures = [_pool[0].submit(span, c) for c in range(1, k)]
-    span(0)
-    for f in futures:
-        f.result()
+    bad = span(0)
+    return any([f.result() for f in futures]) or bad
 
 
 def compiled(
@@ -200,8 +206,8 @@ def compiled(
 
 
 def run(kernel: Any, arrays: tuple[Any, ...], params: dict[str, Any], matrix: tuple[bool, ...] | None = None) -> Any:
-    """The kernel's result over the batch as a float64 array ``(N, k)`` (or ``(N,)``), or None
-    when the fused path does not apply (disabled, numba missing, small or non-NumPy batch)."""
+    """(the kernel's result over the batch as a float64 array ``(N, k)`` or ``(N,)``, whether all of it is
+    finite), or None when the fused path does not apply (disabled, numba missing, small or non-NumPy batch)."""
     if not _state["enabled"] or not available():
         return None
     from ._lift import flatten
@@ -217,13 +223,13 @@ def run(kernel: Any, arrays: tuple[Any, ...], params: dict[str, Any], matrix: tu
     try:
         mod, width, scalar_out = compiled(kernel, tuple(widths), tuple(bare), static, tuple(dyn), tuple(strides))
         out = np.empty((n, width))
-        _spread(mod.loop, flat, strides, out)
+        bad = _spread(mod.loop, flat, strides, out)
     except MemoryError:
         raise
     except Exception:  # a kernel numba cannot compile, or an unwritable cache: the component path gives the same numbers
         _unfusable.add(sig)
         return None
-    return out.reshape(*shape) if scalar_out else out.reshape(*shape, width)
+    return (out.reshape(*shape) if scalar_out else out.reshape(*shape, width)), not bad
 
 
 # --- the scalar path -----------------------------------------------------------------------------

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import struct
+import threading
 from typing import Any
 
 import numpy as np
@@ -255,9 +256,10 @@ def call(kernel: Any, *arrays: Any, out: str = "vec", trailing: tuple[int, ...] 
     if largest >= _fused_state["min"] and out != "bool" and _fused_state["enabled"]:
         from . import _fused
 
-        fused = _fused.run(kernel, arrays, params, matrix)
-        if fused is not None:
-            return readonly(_shaped(fused.astype(like.dtype, copy=False), trailing))
+        ran = _fused.run(kernel, arrays, params, matrix)
+        if ran is not None:
+            _finite.known = ran[1]
+            return readonly(_shaped(ran[0].astype(like.dtype, copy=False), trailing))
     if largest >= 2 * _lift.BLOCK:
         flat = _lift.flatten(arrays, params, matrix)
         if flat is not None and flat.n >= 2 * _lift.BLOCK:
@@ -284,6 +286,25 @@ def call(kernel: Any, *arrays: Any, out: str = "vec", trailing: tuple[int, ...] 
     if out == "bool":
         return _lift.join_bool(res, like)
     return readonly(_lift.join(res, like, trailing))
+
+
+_finite = threading.local()
+
+
+def call_finite(kernel: Any, *arrays: Any, **kwargs: Any) -> tuple[Any, bool | None]:
+    """:func:`call`, and whether all of its result is finite (None for an array that is not NumPy's).
+
+    A fused loop reports it as it goes; other NumPy results take one more pass.
+    """
+    _finite.known = None
+    res = call(kernel, *arrays, **kwargs)
+    known = _finite.known
+    if known is not None:
+        return res, known
+    if isinstance(res, np.ndarray):
+        with np.errstate(all="ignore"):
+            return res, bool(np.isfinite(np.add.reduce(res, axis=None))) if res.size else True
+    return res, None
 
 
 def _shaped(a: Any, trailing: tuple[int, ...] | None) -> Any:

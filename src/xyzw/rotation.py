@@ -18,7 +18,7 @@ from . import _checks, _lift, linalg
 from ._kernels import mat as _mat
 from ._kernels import num
 from ._kernels import quat as _q
-from ._value import Lazy, apply, apply_array, array_repr, call, readonly, slot_setters, wider
+from ._value import Lazy, apply, apply_array, array_repr, call, call_finite, readonly, slot_setters, wider
 from .errors import DegenerateInputError, FrameMismatchError, NotARotationError, ShapeError, format_indices
 from .vector import Point, Vector
 
@@ -43,15 +43,16 @@ def _normalized(a: Any, name: str, kernel: Any) -> Any:
     """``kernel`` normalises quaternions; a zero one comes out as NaN (0/0), named here."""
     try:
         with np.errstate(all="ignore"):
-            out = call(kernel, a, tol=4 * _checks.eps(getattr(a, "dtype", None)))
+            out, clean = call_finite(kernel, a, tol=4 * _checks.eps(getattr(a, "dtype", None)))
     except ZeroDivisionError:  # a single value runs on Python floats, where 0/0 raises
         _checks.check_finite(a, name, 1)
         raise DegenerateInputError(f"Cannot normalize `{name}`: zero norm at batch index [()]") from None
-    host = _checks.host(out)
-    if host is None:  # lazy: a zero quaternion comes out NaN (0/0)
-        return out
-    with np.errstate(all="ignore"):
-        clean = bool(np.isfinite(np.add.reduce(host, axis=None))) if host.size else True
+    if clean is None:
+        host = _checks.host(out)
+        if host is None:  # lazy: a zero quaternion comes out NaN (0/0)
+            return out
+        with np.errstate(all="ignore"):
+            clean = bool(np.isfinite(np.add.reduce(host, axis=None))) if host.size else True
     if not clean:
         _checks.check_finite(a, name, 1)
         zero = np.all(_checks.to_numpy(a) == 0, axis=-1)
@@ -156,10 +157,9 @@ class Rotation(Lazy):
         if a.size > 9:
             # one pass validates and converts the common case, a rotation to 16 eps; anything else (creep to
             # project, a matrix to refuse, non-finite entries) comes out NaN and takes the path below
-            q = call(_q.from_matrix_checked, a, tol=16 * _checks.eps(a.dtype), matrix=(True,))
-            with np.errstate(invalid="ignore"):
-                if np.isfinite(np.add.reduce(q[..., 0], axis=None)):
-                    return cls._trusted(q)
+            q, clean = call_finite(_q.from_matrix_checked, a, tol=16 * _checks.eps(a.dtype), matrix=(True,))
+            if clean:
+                return cls._trusted(q)
         _checks.check_finite(a, "matrix", 2)
         host = a.astype(np.float64, copy=False)
         d, err = linalg.rotation_measures(host)  # huge entries measure as inf and are refused below

@@ -99,6 +99,52 @@ def test_single_values_agree_with_the_batch_path(x, y, seed, frac):
     np.testing.assert_array_equal(r.as_matrix(), R.as_matrix()[0])
 
 
+@settings(max_examples=60, deadline=None)
+@given(triples, triples, triples, st.floats(1e-3, 3.14), st.floats(1e-3, 1e3), st.floats(1e-6, 1e6), st.floats(1e-6, 1e9))
+def test_one_camera_one_projection_one_homogeneous_agree_with_the_batch_path(e, t, up, fov, aspect, near, far):
+    """look_at, perspective and Transform @ Homogeneous have float fast paths: same numbers, same refusals."""
+    e, t, up = np.array(e), np.array(t), np.array(up)
+    try:
+        batch = xw.Camera.look_at(e[None], t[None], up[None], forward="-z").view.matrix[0]
+    except xw.DegenerateInputError as err:
+        with pytest.raises(type(err), match=str(err).split(" at batch index")[0].replace("(", r"\(").replace(")", r"\)")):
+            xw.Camera.look_at(e, t, up, forward="-z")
+    else:
+        np.testing.assert_array_equal(xw.Camera.look_at(e, t, up, forward="-z").view.matrix, batch)
+        np.testing.assert_array_equal(xw.Camera.look_at(xw.Point(*e), xw.Point(*t), xw.Vector(*up), forward="-z").view.matrix, batch)
+    try:
+        want = xw.Projection.perspective(np.float64(fov), aspect, near, far, forward="+z", depth_range=(0, 1))
+    except ValueError as err:
+        with pytest.raises(ValueError, match=str(err)[:20]):
+            xw.Projection.perspective(fov, aspect, near, far, forward="+z", depth_range=(0, 1))
+    else:
+        got = xw.Projection.perspective(fov, aspect, near, far, forward="+z", depth_range=(0, 1))
+        np.testing.assert_array_equal(got.matrix, want.matrix)
+        assert (got.near, got.far, got.depth_range, got.kind) == (want.near, want.far, want.depth_range, want.kind)
+    T = xw.Camera.look_at([1.0, 2.0, 3.0], [0.0, 0.0, 0.0], [0.0, 1.0, 0.0], forward="-z").view
+    h = xw.Homogeneous(*e, 1.0)
+    np.testing.assert_array_equal((T @ h).array, (T @ xw.Homogeneous(np.array([[*e, 1.0]]))).array[0])
+
+
+def test_single_camera_and_projection_refuse_like_a_batch():
+    with pytest.raises(xw.DegenerateInputError, match="coincide"):
+        xw.Camera.look_at(np.ones(3), np.ones(3), np.array([0.0, 1.0, 0.0]), forward="-z")
+    with pytest.raises(xw.DegenerateInputError, match="parallel"):
+        xw.Camera.look_at(np.zeros(3), np.array([0.0, 2.0, 0.0]), np.array([0.0, 1.0, 0.0]), forward="-z")
+    with pytest.raises(xw.DegenerateInputError, match="zero length"):
+        xw.Camera.look_at(np.zeros(3), np.ones(3), np.zeros(3), forward="-z")
+    with pytest.raises(xw.NonFiniteError):
+        xw.Camera.look_at(np.array([0.0, np.nan, 0.0]), np.ones(3), np.array([0.0, 1.0, 0.0]), forward="-z")
+    for bad, match in (((0.0, 1.0, 0.1, 10.0), "fov_y"), ((1.0, -1.0, 0.1, 10.0), "aspect"), ((1.0, 1.0, 0.0, 10.0), "near"),
+                       ((1.0, 1.0, 0.1, 0.1), "differ"), ((1.0, 1.0, 0.1, float("nan")), "far"), ((1.0, 1.0, 0.1, -float("inf")), "far")):  # fmt: skip
+        with pytest.raises(ValueError, match=match):
+            xw.Projection.perspective(*bad, forward="-z", depth_range=(-1, 1))
+    with pytest.raises(ValueError, match="forward"):
+        xw.Projection.perspective(1.0, 1.0, 0.1, 10.0, forward="z", depth_range=(-1, 1))
+    with pytest.raises(ValueError, match="depth_range"):
+        xw.Projection.perspective(1.0, 1.0, 0.1, 10.0, forward="-z", depth_range=(-1, 0))
+
+
 def test_three_floats_build_a_vector_without_numpy_and_non_finite_ones_still_raise():
     v = xw.Vector(1.0, 2.0, 3.0)
     assert v._a is None and v._c == (1.0, 2.0, 3.0)

@@ -53,6 +53,23 @@ def _v3(x: Any, name: str) -> Any:
     return _checks.float_array(x, name, (3,), keep=False)
 
 
+def _single3(x: Any) -> tuple[float, float, float] | None:
+    """One finite float64 3-vector as Python floats (a NumPy array, a Point or Vector, a list), else None."""
+    if type(x) is np.ndarray:
+        if x.shape != (3,) or x.dtype != np.float64:
+            return None
+        c = tuple(x.tolist())
+    elif isinstance(x, (Point, Vector)):
+        if x._c is None:
+            return None
+        c = x._c
+    elif type(x) in (list, tuple) and len(x) == 3 and all(type(v) is float for v in x):
+        c = tuple(x)
+    else:
+        return None
+    return c if math.isfinite(c[0] + c[1] + c[2]) else None  # type: ignore[return-value]
+
+
 def _v3_host(x: Any, name: str) -> Any:
     return _checks.to_numpy(_v3(x, name))
 
@@ -124,6 +141,13 @@ class Camera(Frozen):
         identical to ``from_vrp(eye, target − eye, up)``.
         """
         _forward_sign(forward)
+        if forward == "-z":
+            fe, ft, fu = _single3(eye), _single3(target), _single3(up)
+            if fe is not None and ft is not None and fu is not None:
+                # one camera: the checks and the kernel on Python floats; anything to refuse takes the path below
+                fd = (ft[0] - fe[0], ft[1] - fe[1], ft[2] - fe[2])
+                if fd != (0.0, 0.0, 0.0) and fu != (0.0, 0.0, 0.0) and _cam.sin_between(fd, fu) >= 1e-6:
+                    return cls._made(_cam.look_at_rh(fe, ft, fu), forward="-z", kind=TransformKind.RIGID)
         e = _v3(eye, "eye")
         t = _v3(target, "target")
         up_a = _v3(up, "up")
@@ -145,7 +169,8 @@ class Camera(Frozen):
     @classmethod
     def _made(cls, m: Any, *, forward: str, kind: TransformKind) -> Camera:
         obj = object.__new__(cls)
-        obj._init(view=Transform._trusted(m + 0.0, kind, "camera", "world"), forward_axis=forward)  # no -0.0 entries
+        m = tuple(c + 0.0 for c in m) if type(m) is tuple else m + 0.0  # no -0.0 entries
+        obj._init(view=Transform._trusted(m, kind, "camera", "world"), forward_axis=forward)
         return obj
 
     @property
@@ -215,15 +240,20 @@ class Projection(Frozen):
     def _make(cls, m: Any, forward: str, depth_range: tuple[float, float], near: Any, far: Any, kind: str, like: Any = None) -> Projection:
         # NumPy float64 unless a parameter came as another library's array (then its namespace, dtype and graph)
         if like is not None:
-            matrix = _lift.join(m, like, (4, 4))
+            matrix = readonly(_lift.join(m, like, (4, 4)))
         else:
             try:
-                matrix = packed(m, (4, 4))
+                matrix = packed(m, (4, 4))  # read-only already
             except (struct.error, TypeError):
-                matrix = np.array(m, dtype=float).reshape(4, 4)
+                matrix = readonly(np.array(m, dtype=float).reshape(4, 4))
         obj = object.__new__(cls)
-        for setter, value in zip(_PROJECTION_SETTERS, (readonly(matrix), forward, depth_range, near, far, kind), strict=True):
-            setter(obj, value)
+        set_matrix, set_forward, set_depth, set_near, set_far, set_kind = _PROJECTION_SETTERS
+        set_matrix(obj, matrix)
+        set_forward(obj, forward)
+        set_depth(obj, depth_range)
+        set_near(obj, near)
+        set_far(obj, far)
+        set_kind(obj, kind)
         return obj
 
     @staticmethod
@@ -284,6 +314,13 @@ class Projection(Frozen):
         ``near`` must be > 0; ``far`` > 0 and ≠ ``near`` (``far < near`` and
         ``far = inf`` are allowed).
         """
+        if type(fov_y) is float and type(aspect) is float and type(near) is float and type(far) is float:
+            dr = _DEPTH_RANGES.get(depth_range) if type(depth_range) is tuple else None
+            top = near * math.tan(fov_y / 2) if 0.0 < fov_y < math.pi and near < math.inf else 0.0
+            # one projection from valid floats: straight to the kernel; anything to refuse takes the path below
+            if dr is not None and top > 0.0 and 0.0 < top * aspect < math.inf and 0.0 < far != near and forward in FORWARDS:
+                m = _proj.frustum(-top * aspect, top * aspect, -top, top, near, far, _forward_sign(forward), dr[0], dr[1], far == math.inf)
+                return cls._make(m, forward, dr, near, far, "perspective")
         fov = cls._finite("fov_y", fov_y)
         a = cls._finite("aspect", aspect)
         if fov is not None and not 0 < fov < math.pi:

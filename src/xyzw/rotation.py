@@ -15,7 +15,6 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from . import _checks, _lift, linalg
-from ._kernels import mat as _mat
 from ._kernels import num
 from ._kernels import quat as _q
 from ._value import Lazy, apply, apply_array, array_repr, call, call_finite, readonly, slot_setters, wider
@@ -351,8 +350,10 @@ class Rotation(Lazy):
         if self.wxyz.ndim > 1 or v.ndim > 1:
             _checks.broadcast_batch(rotation=self.shape, vectors=tuple(v.shape[:-1]))
         if not self.shape and isinstance(v, np.ndarray) and v.ndim > 1:
-            # one rotation, many vectors: its matrix once, then a matrix-vector product per vector
-            return call(_mat3_apply, self.as_matrix(), v, matrix=(True, False))
+            # one rotation, many vectors: its matrix once, then one matrix product v Rᵀ (NumPy hands it to
+            # BLAS, on every core: ten times the NumPy kernel's speed without the fused loops, as fast with)
+            m = np.asarray(self.as_matrix())
+            return readonly(np.matmul(v, m.T.astype(np.result_type(m, v), copy=False)))
         return call(_q.rotate, self.wxyz, v)
 
     def apply(self, vectors: Any) -> Any:
@@ -534,10 +535,6 @@ def _compose(a: Any, b: Any) -> Any:
 
 def _normalize_xyzw(q: Any, tol: float) -> Any:
     return _q.normalize_rotation((q[3], q[0], q[1], q[2]), tol)
-
-
-def _mat3_apply(m: Any, v: Any) -> Any:
-    return _mat.matvec(m, v, 3)
 
 
 def _vec3(x: Any, name: str) -> Any:

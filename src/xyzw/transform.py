@@ -373,8 +373,9 @@ class Transform(Lazy):
     # --- algebra ------------------------------------------------------------
     def __matmul__(self, other: Any) -> Any:
         if isinstance(other, Homogeneous):  # first: the cheapest dispatch for the scalar path
-            if self._c is not None and other._c is not None:
-                return Homogeneous._trusted(apply(_aff.apply_homogeneous, self, other))
+            c, d = self._c, other._c
+            if c is not None and d is not None:  # the kernel straight on the floats (apply's own first branch)
+                return Homogeneous._trusted(_aff.apply_homogeneous(c, d))
             return Homogeneous._trusted(self._apply_h(other.array))
         if isinstance(other, Rotation):
             other = Transform.from_rotation(other).with_frames(other.to, other.frm)

@@ -173,3 +173,25 @@ def test_long_chains_of_products_stay_unit(dtype):
         acc = acc @ r
     norms = np.linalg.norm(acc.wxyz.astype(np.float64), axis=-1)
     assert np.max(np.abs(norms - 1)) <= 8 * eps
+
+
+@pytest.mark.parametrize("fused", [True, False])
+@pytest.mark.parametrize("n_rot", [None, 40_000])
+def test_apply_to_a_large_batch_checks_the_vectors_through_the_result(fused, n_rot):
+    """Large NumPy batches are checked for NaN and inf by the rotated result; the error still names the vector."""
+    rng = np.random.default_rng(5)
+    v = rng.standard_normal((40_000, 3))
+    r = xw.Rotation.random(n_rot, rng=6) if n_rot else xw.Rotation.random(rng=6)
+    xw.set_fused(fused)
+    try:
+        want = np.einsum("...ij,...j->...i", r.as_matrix(), v)
+        np.testing.assert_allclose(r.apply(v), want, rtol=0, atol=1e-14)
+        for bad in (np.nan, np.inf):
+            w = v.copy()
+            w[31_234, 1] = bad
+            with pytest.raises(xw.NonFiniteError, match=r"`vectors`.*batch index \[31234\]"):
+                r.apply(w)
+        huge = np.full((40_000, 3), 1e308)  # finite input whose result may overflow: no NonFiniteError
+        np.testing.assert_array_equal(np.isfinite(r.apply(huge)), np.isfinite(np.einsum("...ij,...j->...i", r.as_matrix(), huge)))
+    finally:
+        xw.set_fused(True)

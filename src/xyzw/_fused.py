@@ -55,6 +55,11 @@ def available() -> bool:
     return bool(_numba)
 
 
+def enabled() -> bool:
+    """Whether large NumPy batches take the fused loops (turned on, and numba importable)."""
+    return bool(_state["enabled"]) and available()
+
+
 def cache_dir() -> Path:
     base = os.environ.get("XYZW_CACHE_DIR") or os.path.join(os.environ.get("XDG_CACHE_HOME") or os.path.expanduser("~/.cache"), "xyzw")
     d = Path(base) / "fused"

@@ -102,10 +102,12 @@ def atan2(y: float, x: float) -> float:
 def hypot(x: float, y: float) -> float:
     # sqrt(x^2 + y^2) on operands scaled by a power of two (exact) where the squares would over- or underflow
     m = max(abs(x), abs(y))
-    f = 2.0**-600 if m > 2.0**500 else (2.0**600 if m < 2.0**-500 else 1.0)
+    big = m > 2.0**500
+    tiny = m < 2.0**-500
+    f = 2.0**-600 if big else (2.0**600 if tiny else 1.0)
     xs = x * f
     ys = y * f
-    r = math.sqrt(xs * xs + ys * ys) / f
+    r = math.sqrt(xs * xs + ys * ys) * (2.0**600 if big else (2.0**-600 if tiny else 1.0))
     return math.inf if (abs(x) == math.inf) | (abs(y) == math.inf) else r
 
 

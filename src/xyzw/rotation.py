@@ -14,7 +14,8 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from . import _checks, _lift, linalg
+from . import _checks, _fused, _lift, linalg
+from ._kernels import mat as _mat
 from ._kernels import num
 from ._kernels import quat as _q
 from ._value import Lazy, apply, apply_array, array_repr, call, call_finite, readonly, slot_setters, wider
@@ -346,18 +347,33 @@ class Rotation(Lazy):
             _checks.broadcast_batch(left=self.shape, right=other.shape)
         return Rotation._trusted(apply(_compose, self, other), self.to, other.frm)
 
-    def _rotate(self, v: Any) -> Any:
+    def _rotate(self, v: Any, checked: bool = True) -> Any:
+        """The rotated vectors; ``checked=False``: ``v`` is a NumPy array not yet checked for NaN and inf,
+        which is done through the result (the fused loops report it) and then, if need be, on ``v``."""
         if self.wxyz.ndim > 1 or v.ndim > 1:
             _checks.broadcast_batch(rotation=self.shape, vectors=tuple(v.shape[:-1]))
         if not self.shape and isinstance(v, np.ndarray) and v.ndim > 1:
-            # one rotation, many vectors: its matrix once, then one matrix product v Rᵀ (NumPy hands it to
-            # BLAS, on every core: ten times the NumPy kernel's speed without the fused loops, as fast with)
             m = np.asarray(self.as_matrix())
-            return readonly(np.matmul(v, m.T.astype(np.result_type(m, v), copy=False)))
-        return call(_q.rotate, self.wxyz, v)
+            if v.size >= 3 * _fused._state["min"] and _fused.enabled():
+                # one rotation, many vectors: its matrix once, then a matrix-vector product per vector
+                out, clean = call_finite(_mat3_apply, m, v, matrix=(True, False))
+            else:
+                # NumPy hands v Rᵀ to BLAS, on every core: ten times the component kernel's speed
+                if not checked:
+                    _checks.check_finite(v, "vectors", 1)
+                return readonly(np.matmul(v, m.T.astype(np.result_type(m, v), copy=False)))
+        elif checked:
+            return call(_q.rotate, self.wxyz, v)
+        else:
+            out, clean = call_finite(_q.rotate, self.wxyz, v)
+        if not clean and not checked:
+            _checks.check_finite(v, "vectors", 1)
+        return out
 
     def apply(self, vectors: Any) -> Any:
         """Rotate plain ``(..., 3)`` vectors (or points about the origin)."""
+        if type(vectors) is np.ndarray and vectors.ndim > 1:
+            return self._rotate(_checks.float_array(vectors, "vectors", (3,), keep=False, finite=False), checked=False)
         return self._rotate(_vec3(vectors, "vectors"))
 
     def inverse(self) -> Rotation:
@@ -535,6 +551,10 @@ def _compose(a: Any, b: Any) -> Any:
 
 def _normalize_xyzw(q: Any, tol: float) -> Any:
     return _q.normalize_rotation((q[3], q[0], q[1], q[2]), tol)
+
+
+def _mat3_apply(m: Any, v: Any) -> Any:
+    return _mat.matvec(m, v, 3)
 
 
 def _vec3(x: Any, name: str) -> Any:

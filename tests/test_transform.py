@@ -222,3 +222,24 @@ def test_frames_tags_chain_and_swap():
         T_world_car @ p_wheel
     # untagged values compose freely
     assert (xw.Transform.identity() @ T_world_car).frm == "car"
+
+
+@pytest.mark.parametrize("fused", [True, False])
+@pytest.mark.parametrize("method", ["apply_points", "apply_vectors"])
+def test_applying_to_a_large_batch_checks_it_through_the_result(fused, method):
+    """Large NumPy batches are checked for NaN and inf by the result; the error still names the element."""
+    rng = np.random.default_rng(9)
+    p = rng.standard_normal((40_000, 3))
+    T = xw.Transform.from_translation([1.0, -2.0, 0.5]) @ xw.Transform.from_scaling([2.0, 3.0, 0.5])
+    w = 1.0 if method == "apply_points" else 0.0
+    xw.set_fused(fused)
+    try:
+        want = (np.concatenate([p, np.full((len(p), 1), w)], axis=1) @ np.asarray(T.matrix).T)[:, :3]
+        np.testing.assert_allclose(getattr(T, method)(p), want, rtol=0, atol=1e-14)
+        for bad in (np.nan, -np.inf):
+            q = p.copy()
+            q[20_001, 2] = bad
+            with pytest.raises(xw.NonFiniteError, match=rf"`{method.split('_')[1]}`.*batch index \[20001\]"):
+                getattr(T, method)(q)
+    finally:
+        xw.set_fused(True)

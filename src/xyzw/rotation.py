@@ -356,7 +356,8 @@ class Rotation(Lazy):
             m = np.asarray(self.as_matrix())
             if v.size >= 3 * _fused._state["min"] and _fused.enabled():
                 # one rotation, many vectors: its matrix once, then a matrix-vector product per vector
-                out, clean = call_finite(_mat3_apply, m, v, matrix=(True, False))
+                with np.errstate(all="ignore"):  # inf in v reaches the kernel: 0·inf is NaN, refused below
+                    out, clean = call_finite(_mat3_apply, m, v, matrix=(True, False))
             else:
                 # NumPy hands v Rᵀ to BLAS, on every core: ten times the component kernel's speed
                 if not checked:
@@ -365,7 +366,8 @@ class Rotation(Lazy):
         elif checked:
             return call(_q.rotate, self.wxyz, v)
         else:
-            out, clean = call_finite(_q.rotate, self.wxyz, v)
+            with np.errstate(all="ignore"):
+                out, clean = call_finite(_q.rotate, self.wxyz, v)
         if not clean and not checked:
             _checks.check_finite(v, "vectors", 1)
         return out

@@ -25,7 +25,7 @@ from . import _checks, _lift, linalg
 from ._kernels import affine as _aff
 from ._kernels import mat as _mat
 from ._kernels import num
-from ._value import Lazy, apply, array_repr, call, readonly, slot_setters, wider
+from ._value import Lazy, apply, array_repr, call, call_finite, readonly, slot_setters, wider
 from .errors import FrameMismatchError, NotARotationError, ShapeError, SingularMatrixError, XyzwError, format_indices
 from .rotation import Rotation
 from .vector import Homogeneous, Normal, Point, Vector
@@ -428,10 +428,23 @@ class Transform(Lazy):
             return apply(kernel, self, value)
         return self._apply(kernel, value.array)
 
-    def _apply(self, kernel: Any, a: Any) -> Any:
+    def _apply(self, kernel: Any, a: Any, name: str | None = None) -> Any:
+        """``kernel`` on the matrices and ``a``; ``name``: ``a`` is a NumPy array not yet checked for NaN and
+        inf, which is done through the result (the fused loops report it) and then, if need be, on ``a``."""
         if self.matrix.ndim > 2 and a.ndim > 1:
             _checks.broadcast_batch(transform=self.shape, points=tuple(a.shape[:-1]))
-        return call(kernel, self.matrix, a, matrix=(True, False))
+        if name is None:
+            return call(kernel, self.matrix, a, matrix=(True, False))
+        with np.errstate(all="ignore"):  # inf in a reaches the kernel: 0·inf is NaN, then refused below
+            out, clean = call_finite(kernel, self.matrix, a, matrix=(True, False))
+        if not clean:
+            _checks.check_finite(a, name, 1)
+        return out
+
+    def _apply_plain(self, kernel: Any, x: Any, name: str) -> Any:
+        if type(x) is np.ndarray and x.ndim > 1:
+            return self._apply(kernel, _checks.float_array(x, name, (3,), keep=False, finite=False), name)
+        return self._apply(kernel, _vec3(x, name))
 
     def _apply_h(self, a: Any) -> Any:
         if self.matrix.ndim > 2 or a.ndim > 1:
@@ -445,11 +458,11 @@ class Transform(Lazy):
 
     def apply_points(self, points: Any) -> Any:
         """M p for plain ``(..., 3)`` points (w = 1: translation applies)."""
-        return self._apply(_aff.apply_point, _vec3(points, "points"))
+        return self._apply_plain(_aff.apply_point, points, "points")
 
     def apply_vectors(self, vectors: Any) -> Any:
         """L v for plain ``(..., 3)`` vectors (w = 0: no translation)."""
-        return self._apply(_aff.apply_vector, _vec3(vectors, "vectors"))
+        return self._apply_plain(_aff.apply_vector, vectors, "vectors")
 
     def apply_normals(self, normals: Any) -> Any:
         """(L⁻¹)ᵀ n for plain ``(..., 3)`` normals (not renormalised)."""

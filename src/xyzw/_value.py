@@ -331,9 +331,18 @@ def _scalar(kernel: Any, comps: list[Any], params: dict[str, Any]) -> Any:
         if fn is None:
             return kernel(*comps, **params)
         return fn(*comps[0]) if len(comps) == 1 else fn(*(x for c in comps for x in c))
+    # float parameters become arguments of the traced function (a tolerance, an angle): cached by their names
     dyn = {k: float(v) for k, v in params.items() if isinstance(v, (float, np.floating)) and not isinstance(v, bool)}
     static = {k: v for k, v in params.items() if k not in dyn}
-    fn = scalar_function(kernel, widths + (1,) * len(dyn), (False,) * len(comps) + (True,) * len(dyn), static, tuple(dyn))
+    try:
+        key = (kernel, widths, tuple(static.items()), tuple(dyn))
+        fn = _traced_fns.get(key, False)
+    except TypeError:  # an unhashable parameter
+        key, fn = None, False
+    if fn is False:
+        fn = scalar_function(kernel, widths + (1,) * len(dyn), (False,) * len(comps) + (True,) * len(dyn), static, tuple(dyn))
+        if key is not None:
+            _traced_fns[key] = fn
     if fn is None:
         return kernel(*comps, **params)
     return fn(*(x for c in comps for x in c), *dyn.values())

@@ -18,6 +18,7 @@ array([1., 0., 0.])
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 import numpy as np
@@ -25,7 +26,7 @@ import numpy as np
 from . import _checks, _lift
 from ._kernels import num
 from ._kernels import quat as _q
-from ._value import Frozen, array_repr, call, readonly
+from ._value import Frozen, array_repr, call, packed, readonly
 from .errors import ShapeError
 from .rotation import Rotation
 
@@ -82,7 +83,10 @@ class Euler(Frozen):
     def __init__(self, angles: Any, seq: str, *, frame: str) -> None:
         s, axes = parse_seq(seq)
         f = parse_frame(frame)
-        a = _checks.float_array(angles, "angles", (3,))
+        c = angles.tolist() if type(angles) is np.ndarray and angles.shape == (3,) and angles.dtype == np.float64 else None
+        # one finite triple: a read-only copy straight from its floats
+        single = c is not None and math.isfinite(c[0] + c[1] + c[2])
+        a = packed(c, (3,)) if single else _checks.float_array(angles, "angles", (3,))
         self._init(angles=a, seq=s, frame=f, _axes=axes)
 
     @classmethod
@@ -135,7 +139,11 @@ class Euler(Frozen):
     def to_rotation(self) -> Rotation:
         """The rotation these angles describe (see the module docstring for the equations)."""
         # a product of three unit quaternions is unit to rounding; renormalising would add a rounding
-        return Rotation._trusted(call(_euler_to_quat, self.angles, axes=self._axes, intrinsic=self.frame == "intrinsic"))
+        a = self.angles
+        params = {"axes": self._axes, "intrinsic": self.frame == "intrinsic"}
+        if type(a) is np.ndarray and a.shape == (3,) and a.dtype == np.float64:  # one triple: floats in, floats kept
+            return Rotation._trusted(_euler_to_quat(tuple(a.tolist()), **params))
+        return Rotation._trusted(call(_euler_to_quat, a, **params))
 
     def to_matrix(self) -> Any:
         """The rotation matrices ``(..., 3, 3)`` (one pass: angles → quaternion → matrix)."""

@@ -324,10 +324,10 @@ def _scalar(kernel: Any, comps: list[Any], params: dict[str, Any]) -> Any:
 
     widths = tuple(len(c) for c in comps)
     if all(not isinstance(v, float) for v in params.values()):
-        key = (kernel, widths, tuple(params.items()))
-        fn = _traced_fns.get(key, False)
+        plain_key = (kernel, widths, tuple(params.items()))
+        fn = _traced_fns.get(plain_key, False)
         if fn is False:
-            fn = _traced_fns[key] = scalar_function(kernel, widths, (False,) * len(comps), params, ())
+            fn = _traced_fns[plain_key] = scalar_function(kernel, widths, (False,) * len(comps), params, ())
         if fn is None:
             return kernel(*comps, **params)
         return fn(*comps[0]) if len(comps) == 1 else fn(*(x for c in comps for x in c))
@@ -335,7 +335,7 @@ def _scalar(kernel: Any, comps: list[Any], params: dict[str, Any]) -> Any:
     dyn = {k: float(v) for k, v in params.items() if isinstance(v, (float, np.floating)) and not isinstance(v, bool)}
     static = {k: v for k, v in params.items() if k not in dyn}
     try:
-        key = (kernel, widths, tuple(static.items()), tuple(dyn))
+        key: Any = (kernel, widths, tuple(static.items()), tuple(dyn))
         fn = _traced_fns.get(key, False)
     except TypeError:  # an unhashable parameter
         key, fn = None, False

@@ -139,11 +139,10 @@ class Euler(Frozen):
     def to_rotation(self) -> Rotation:
         """The rotation these angles describe (see the module docstring for the equations)."""
         # a product of three unit quaternions is unit to rounding; renormalising would add a rounding
-        a = self.angles
-        params = {"axes": self._axes, "intrinsic": self.frame == "intrinsic"}
+        a, axes, intrinsic = self.angles, self._axes, self.frame == "intrinsic"
         if type(a) is np.ndarray and a.shape == (3,) and a.dtype == np.float64:  # one triple: floats in, floats kept
-            return Rotation._trusted(_euler_to_quat(tuple(a.tolist()), **params))
-        return Rotation._trusted(call(_euler_to_quat, a, **params))
+            return Rotation._trusted(_euler_to_quat(tuple(a.tolist()), axes=axes, intrinsic=intrinsic))
+        return Rotation._trusted(call(_euler_to_quat, a, axes=axes, intrinsic=intrinsic))
 
     def to_matrix(self) -> Any:
         """The rotation matrices ``(..., 3, 3)`` (one pass: angles → quaternion → matrix)."""

@@ -267,6 +267,29 @@ def test_row_25_float32_gimbal_lock_detected():
             assert ang(back, r) <= 2e-6
 
 
+@pytest.mark.parametrize("seq, lock", [("ZYX", np.pi / 2), ("ZYX", -np.pi / 2), ("ZXZ", 0.0), ("ZXZ", np.pi)])
+@pytest.mark.parametrize("fused", [True, False])
+def test_row_25_float32_data_at_lock_is_caught_however_it_was_made(seq, lock, fused):
+    """Why the float32 band is 1e-6 rad (docs/euler.md): float32 data meant to be at lock sits up to ~3e-7 rad
+    from it (rounded angles, products, one-ulp noise in matrices); a band of scipy's 1e-7 misses most of it."""
+    rng = np.random.default_rng(25)
+    n = 30_000
+    a = rng.uniform(-np.pi, np.pi, (n, 3))
+    a[:, 1] = lock
+    r = xw.Euler(a.astype(np.float32), seq, frame="intrinsic").to_rotation()
+    p = xw.Rotation.random(n, rng=26, dtype=np.float32)
+    m = np.asarray(r.as_matrix(), dtype=np.float64) + rng.uniform(-1, 1, (n, 3, 3)) * 6e-8
+    xw.set_fused(fused)
+    try:
+        for made in (r, (r @ p) @ p.inverse(), xw.Rotation.from_matrix(m.astype(np.float32))):
+            e = xw.Euler.from_rotation(made, seq, frame="intrinsic")
+            assert np.all(e.gimbal_locked())
+            assert np.all(e.angles[:, 2] == 0)
+            assert float(np.max(np.asarray(e.to_rotation().angle_to(made), dtype=np.float64))) <= 2 * xw.euler.lock_tolerance(np.float32)
+    finally:
+        xw.set_fused(True)
+
+
 def test_row_26_proper_euler_degenerate(dtype):
     a = xw.Euler(np.radians([15, 0, 60]).astype(dtype), "ZXZ", frame="extrinsic")
     back = xw.Euler.from_rotation(a.to_rotation(), "ZXZ", frame="extrinsic")

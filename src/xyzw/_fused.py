@@ -3,8 +3,9 @@
 A kernel is traced once (:mod:`xyzw._trace`) into straight-line code; the code
 is written into a module in the cache folder and compiled by numba into a
 loop over the batch, with numba's on-disk cache, so later processes load it
-instead of compiling; large batches run that loop in one span per core. The kernel source
-stays the only statement of each formula; tests assert both paths agree.
+instead of compiling; large batches run that loop in one span per core. The
+kernel source stays the only statement of each formula; tests assert both
+paths agree.
 
 NumPy batches of at least ``XYZW_FUSED_MIN`` elements (default 20,000) take
 this path when numba is installed. ``XYZW_FUSED=0`` (or
@@ -81,7 +82,7 @@ def _vector_math(body: list[str]) -> tuple[str, list[str]]:
     from . import _vector_math as vm
 
     if not _vector_src:
-        _vector_src.append("".join(f'@numba.njit(inline="always")\n{inspect.getsource(f)}\n\n' for f in vm.FUNCTIONS.values()))
+        _vector_src.append("".join(f'@numba.njit(inline="always")\n{inspect.getsource(f)}\n\n' for f in vm.SOURCES))
     calls = [f"math.{name}(" for name in vm.FUNCTIONS]
     used = any(c in line for line in body for c in calls)
     for name in vm.FUNCTIONS:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 import struct
 import threading
 from typing import Any
@@ -302,9 +303,22 @@ def call_finite(kernel: Any, *arrays: Any, **kwargs: Any) -> tuple[Any, bool | N
     if known is not None:
         return res, known
     if isinstance(res, np.ndarray):
+        if res.size <= 16:  # NaN and inf poison a sum of Python floats (an overflow only sends it on)
+            return res, math.isfinite(sum(res.ravel().tolist()))
         with np.errstate(all="ignore"):
-            return res, bool(np.isfinite(np.add.reduce(res, axis=None))) if res.size else True
+            return res, bool(np.isfinite(np.add.reduce(res, axis=None)))
     return res, None
+
+
+def call_checking(kernel: Any, *arrays: Any, unchecked: tuple[Any, str, int], **kwargs: Any) -> Any:
+    """:func:`call` with one input, ``unchecked = (array, name, trailing axes)``, not yet checked for NaN and
+    inf: the result tells (a fused loop reports it as it goes), and only a non-finite result (or one that is
+    not NumPy's) has the input checked, which raises naming the batch index."""
+    with np.errstate(all="ignore"):  # inf reaching the kernel gives inf and NaN, refused below
+        out, clean = call_finite(kernel, *arrays, **kwargs)
+    if not clean:
+        _checks.check_finite(*unchecked)
+    return out
 
 
 def _shaped(a: Any, trailing: tuple[int, ...] | None) -> Any:

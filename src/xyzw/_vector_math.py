@@ -21,10 +21,21 @@ from __future__ import annotations
 import math
 
 
+def _product_error(a: float, b: float, p: float) -> float:
+    """a·b − p exactly, for p the rounded a·b (Dekker's product by Veltkamp's split; no FMA needed)."""
+    c = 134217729.0 * a
+    ah = c - (c - a)
+    al = a - ah
+    c = 134217729.0 * b
+    bh = c - (c - b)
+    bl = b - bh
+    return ((ah * bh - p) + ah * bl + al * bh) + al * bl
+
+
 def atan2(y: float, x: float) -> float:
     # a = min/max of |x|, |y| in [0, 1] (times the reciprocal: one division), with its rounding a_lo kept
-    # (mn - a mx exactly, by Dekker's product on operands scaled by a power of two so that it cannot overflow); atan(a) by Cephes's rational
-    # approximation; the angle is then k pi/4 ± atan(a), k pi/4 in two parts, rounded once
+    # (mn - a mx exactly, on operands scaled by a power of two so that the product's split cannot overflow);
+    # atan(a) by Cephes's rational approximation; the angle is k pi/4 ± atan(a), k pi/4 in two parts, rounded once
     ax = abs(x)
     ay = abs(y)
     swap = ay > ax
@@ -36,32 +47,18 @@ def atan2(y: float, x: float) -> float:
     ns = mn * sc if finite else (1.0 if mn == math.inf else 0.0)
     inv = 1.0 / ms
     a = ns * inv
-    c1 = 134217729.0 * a
-    ah = c1 - (c1 - a)
-    al = a - ah
-    c2 = 134217729.0 * ms
-    mh = c2 - (c2 - ms)
-    ml = ms - mh
     p = a * ms
-    pe = ((ah * mh - p) + ah * ml + al * mh) + al * ml
-    a_lo = ((ns - p) - pe) * inv
+    a_lo = ((ns - p) - _product_error(a, ms, p)) * inv
     # past tan(pi/8): atan(a) = pi/4 + atan(t), t = (a - 1)/(a + 1) in [-0.41, 0], its roundings kept: a - 1 and
-    # a + 1 as exact sums, t d against (a - 1) by Dekker's product; 1/d = (1 - t)/2
+    # a + 1 as exact sums, t d against a - 1 exactly; 1/d = (1 - t)/2
     big = a > 0.41421356237309503
     u = a - 1.0
     u_err = a - (u + 1.0)
     d = a + 1.0
     d_err = a - (d - 1.0)
     tb = u / d
-    c3 = 134217729.0 * tb
-    th = c3 - (c3 - tb)
-    tl = tb - th
-    c4 = 134217729.0 * d
-    dh = c4 - (c4 - d)
-    dl = d - dh
     pd = tb * d
-    pd_err = ((th * dh - pd) + th * dl + tl * dh) + tl * dl
-    res = ((u - pd) - pd_err) + u_err + a_lo - tb * (d_err + a_lo)
+    res = ((u - pd) - _product_error(tb, d, pd)) + u_err + a_lo - tb * (d_err + a_lo)
     t = tb if big else a
     t_lo = res * (0.5 * (1.0 - tb)) if big else a_lo
     z = t * t
@@ -111,4 +108,5 @@ def hypot(x: float, y: float) -> float:
     return math.inf if (abs(x) == math.inf) | (abs(y) == math.inf) else r
 
 
-FUNCTIONS = {"atan2": atan2, "hypot": hypot}
+FUNCTIONS = {"atan2": atan2, "hypot": hypot}  # what the fused loops call in place of math.<name>
+SOURCES = (_product_error, atan2, hypot)  # copied into each module that calls them, in this order

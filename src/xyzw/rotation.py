@@ -18,9 +18,9 @@ from . import _checks, _fused, _lift, linalg
 from ._kernels import mat as _mat
 from ._kernels import num
 from ._kernels import quat as _q
-from ._value import Lazy, apply, apply_array, array_repr, call, call_finite, readonly, slot_setters, wider
+from ._value import Lazy, apply, apply_array, array_repr, call, call_checking, call_finite, readonly, slot_setters, wider
 from .errors import DegenerateInputError, FrameMismatchError, NotARotationError, ShapeError, format_indices
-from .vector import Point, Vector
+from .vector import Point, Vector, plain3
 
 if TYPE_CHECKING:
     from .euler import Euler
@@ -177,7 +177,7 @@ class Rotation(Lazy):
     @classmethod
     def from_axis_angle(cls, axis: Any, angle: Any) -> Rotation:
         """The rotation by ``angle`` (radians, right-handed) about ``axis`` (normalised; zero raises)."""
-        ax = _vec3(axis, "axis")
+        ax = plain3(axis, "axis")
         _nonzero(ax, "`axis` must be non-zero (zero at batch index {})")
         th = _checks.float_array(angle, "angle")
         _checks.broadcast_batch(axis=tuple(ax.shape[:-1]), angle=tuple(th.shape))
@@ -193,7 +193,7 @@ class Rotation(Lazy):
     @classmethod
     def from_rotvec(cls, rotvec: Any) -> Rotation:
         """The exponential map of a rotation vector θ n̂ (radians); exactly identity at 0."""
-        v = _vec3(rotvec, "rotvec")
+        v = plain3(rotvec, "rotvec")
         return cls._trusted(call(_q.from_rotvec, v))
 
     @classmethod
@@ -210,7 +210,7 @@ class Rotation(Lazy):
         Parallel vectors give exactly the identity; antiparallel ones 180° about
         a deterministic perpendicular axis. A zero vector raises.
         """
-        va, vb = _vec3(a, "a"), _vec3(b, "b")
+        va, vb = plain3(a, "a"), plain3(b, "b")
         for v, n in ((va, "a"), (vb, "b")):
             _nonzero(v, f"Cannot align zero-length vector `{n}` (batch index {{}})")
         _checks.broadcast_batch(a=tuple(va.shape[:-1]), b=tuple(vb.shape[:-1]))
@@ -347,36 +347,31 @@ class Rotation(Lazy):
             _checks.broadcast_batch(left=self.shape, right=other.shape)
         return Rotation._trusted(apply(_compose, self, other), self.to, other.frm)
 
-    def _rotate(self, v: Any, checked: bool = True) -> Any:
-        """The rotated vectors; ``checked=False``: ``v`` is a NumPy array not yet checked for NaN and inf,
-        which is done through the result (the fused loops report it) and then, if need be, on ``v``."""
+    def _rotate(self, v: Any, unchecked: str | None = None) -> Any:
+        """The rotated vectors; ``unchecked``: the name of ``v``, not yet checked for NaN and inf, which the
+        result is (:func:`~xyzw._value.call_checking`)."""
         if self.wxyz.ndim > 1 or v.ndim > 1:
             _checks.broadcast_batch(rotation=self.shape, vectors=tuple(v.shape[:-1]))
+        check = None if unchecked is None else (v, unchecked, 1)
         if not self.shape and isinstance(v, np.ndarray) and v.ndim > 1:
             m = np.asarray(self.as_matrix())
-            if v.size >= 3 * _fused._state["min"] and _fused.enabled():
-                # one rotation, many vectors: its matrix once, then a matrix-vector product per vector
-                with np.errstate(all="ignore"):  # inf in v reaches the kernel: 0·inf is NaN, refused below
-                    out, clean = call_finite(_mat3_apply, m, v, matrix=(True, False))
-            else:
+            if v.size < 3 * _fused._state["min"] or not _fused.enabled():
                 # NumPy hands v Rᵀ to BLAS, on every core: ten times the component kernel's speed
-                if not checked:
-                    _checks.check_finite(v, "vectors", 1)
+                if check is not None:
+                    _checks.check_finite(*check)
                 return readonly(np.matmul(v, m.T.astype(np.result_type(m, v), copy=False)))
-        elif checked:
-            return call(_q.rotate, self.wxyz, v)
+            # one rotation, many vectors: its matrix once, then a matrix-vector product per vector
+            kernel: Any = _mat3_apply
+            args, matrix = (m, v), (True, False)
         else:
-            with np.errstate(all="ignore"):
-                out, clean = call_finite(_q.rotate, self.wxyz, v)
-        if not clean and not checked:
-            _checks.check_finite(v, "vectors", 1)
-        return out
+            kernel, args, matrix = _q.rotate, (self.wxyz, v), None
+        if check is None:
+            return call(kernel, *args, matrix=matrix)
+        return call_checking(kernel, *args, unchecked=check, matrix=matrix)
 
     def apply(self, vectors: Any) -> Any:
         """Rotate plain ``(..., 3)`` vectors (or points about the origin)."""
-        if type(vectors) is np.ndarray and vectors.ndim > 1:
-            return self._rotate(_checks.float_array(vectors, "vectors", (3,), keep=False, finite=False), checked=False)
-        return self._rotate(_vec3(vectors, "vectors"))
+        return self._rotate(plain3(vectors, "vectors", finite=False), unchecked="vectors")
 
     def inverse(self) -> Rotation:
         """R⁻¹ = q* (a unit quaternion's inverse is its conjugate; the matrix's is its transpose)."""
@@ -557,12 +552,6 @@ def _normalize_xyzw(q: Any, tol: float) -> Any:
 
 def _mat3_apply(m: Any, v: Any) -> Any:
     return _mat.matvec(m, v, 3)
-
-
-def _vec3(x: Any, name: str) -> Any:
-    if isinstance(x, (Vector, Point)):
-        return x.array
-    return _checks.float_array(x, name, (3,), keep=False)
 
 
 def _t(t: Any) -> Any:

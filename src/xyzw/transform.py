@@ -25,10 +25,10 @@ from . import _checks, _lift, linalg
 from ._kernels import affine as _aff
 from ._kernels import mat as _mat
 from ._kernels import num
-from ._value import Lazy, apply, array_repr, call, call_finite, readonly, slot_setters, wider
+from ._value import Lazy, apply, array_repr, call, call_checking, readonly, slot_setters, wider
 from .errors import FrameMismatchError, NotARotationError, ShapeError, SingularMatrixError, XyzwError, format_indices
 from .rotation import Rotation
-from .vector import Homogeneous, Normal, Point, Vector
+from .vector import Homogeneous, Normal, Point, Vector, plain3
 
 
 class TransformKind(enum.Enum):
@@ -193,7 +193,7 @@ class Transform(Lazy):
     @classmethod
     def from_translation(cls, t: Any) -> Transform:
         """T(t) = [I t; 0 1] from ``t`` of shape ``(..., 3)`` (or a :class:`Vector`)."""
-        a = _vec3(t, "t")
+        a = plain3(t, "t")
         return cls._from_kernel(_aff.translation(_lift.split(a)), a, K.TRANSLATION)
 
     @classmethod
@@ -265,7 +265,7 @@ class Transform(Lazy):
     def from_basis(cls, x_axis: Any, y_axis: Any, z_axis: Any, origin: Any = (0.0, 0.0, 0.0)) -> Transform:
         """The transform whose columns are the images of i, j, k and whose origin is ``origin``."""
         names = ("x_axis", "y_axis", "z_axis", "origin")
-        cols = [_vec3(v, n) for v, n in zip((x_axis, y_axis, z_axis, origin), names, strict=True)]
+        cols = [plain3(v, n) for v, n in zip((x_axis, y_axis, z_axis, origin), names, strict=True)]
         _checks.broadcast_batch(**{n: tuple(c.shape[:-1]) for n, c in zip(names, cols, strict=True)})
         x, y, z, o = (_lift.split(c) for c in cols)
         lin = (x[0], y[0], z[0], x[1], y[1], z[1], x[2], y[2], z[2])
@@ -428,23 +428,14 @@ class Transform(Lazy):
             return apply(kernel, self, value)
         return self._apply(kernel, value.array)
 
-    def _apply(self, kernel: Any, a: Any, name: str | None = None) -> Any:
-        """``kernel`` on the matrices and ``a``; ``name``: ``a`` is a NumPy array not yet checked for NaN and
-        inf, which is done through the result (the fused loops report it) and then, if need be, on ``a``."""
+    def _apply(self, kernel: Any, a: Any, unchecked: str | None = None) -> Any:
+        """``kernel`` on the matrices and ``a``; ``unchecked``: the name of ``a``, not yet checked for NaN and
+        inf, which the result is (:func:`~xyzw._value.call_checking`)."""
         if self.matrix.ndim > 2 and a.ndim > 1:
             _checks.broadcast_batch(transform=self.shape, points=tuple(a.shape[:-1]))
-        if name is None:
+        if unchecked is None:
             return call(kernel, self.matrix, a, matrix=(True, False))
-        with np.errstate(all="ignore"):  # inf in a reaches the kernel: 0·inf is NaN, then refused below
-            out, clean = call_finite(kernel, self.matrix, a, matrix=(True, False))
-        if not clean:
-            _checks.check_finite(a, name, 1)
-        return out
-
-    def _apply_plain(self, kernel: Any, x: Any, name: str) -> Any:
-        if type(x) is np.ndarray and x.ndim > 1:
-            return self._apply(kernel, _checks.float_array(x, name, (3,), keep=False, finite=False), name)
-        return self._apply(kernel, _vec3(x, name))
+        return call_checking(kernel, self.matrix, a, unchecked=(a, unchecked, 1), matrix=(True, False))
 
     def _apply_h(self, a: Any) -> Any:
         if self.matrix.ndim > 2 or a.ndim > 1:
@@ -458,15 +449,15 @@ class Transform(Lazy):
 
     def apply_points(self, points: Any) -> Any:
         """M p for plain ``(..., 3)`` points (w = 1: translation applies)."""
-        return self._apply_plain(_aff.apply_point, points, "points")
+        return self._apply(_aff.apply_point, plain3(points, "points", finite=False), "points")
 
     def apply_vectors(self, vectors: Any) -> Any:
         """L v for plain ``(..., 3)`` vectors (w = 0: no translation)."""
-        return self._apply_plain(_aff.apply_vector, vectors, "vectors")
+        return self._apply(_aff.apply_vector, plain3(vectors, "vectors", finite=False), "vectors")
 
     def apply_normals(self, normals: Any) -> Any:
         """(L⁻¹)ᵀ n for plain ``(..., 3)`` normals (not renormalised)."""
-        return self._apply_normals(_vec3(normals, "normals"))
+        return self._apply_normals(plain3(normals, "normals"))
 
     def _require_invertible(self, what: str) -> None:
         if self.kind in (K.AFFINE, K.SCALE):
@@ -599,12 +590,6 @@ def _infer_kind(m: Any) -> TransformKind:
     if np.all((c.uniform_scale | c.rigid) & ~c.reflection & ~c.skew):
         return K.SIMILARITY
     return K.AFFINE
-
-
-def _vec3(x: Any, name: str) -> Any:
-    if isinstance(x, (Vector, Point)):
-        return x.array
-    return _checks.float_array(x, name, (3,), keep=False)
 
 
 def _stack3(a: Any) -> Any:

@@ -389,3 +389,11 @@ def _require_nonzero(value: Any, name: str | None) -> None:
     zero = np.all(h == 0, axis=-1)
     if np.any(zero):
         raise DegenerateInputError(f"`{name}` has zero length at batch index {format_indices(zero)}; its direction is undefined")
+
+
+def plain3(x: Any, name: str, *, finite: bool = True) -> Any:
+    """``(..., 3)`` input as an array: a Point's or Vector's own (checked when it was made), else ``x``
+    checked (``finite=False``: not yet for NaN and inf, which the caller then checks through its result)."""
+    if isinstance(x, (Vector, Point)):
+        return x.array
+    return _checks.float_array(x, name, (3,), keep=False, finite=finite)

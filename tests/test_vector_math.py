@@ -47,23 +47,14 @@ def test_hypot_within_an_ulp_with_no_over_or_underflow(x, y):
 SPECIAL = [0.0, -0.0, 1.0, -1.0, 3.0, -3.0, 5e-324, -5e-324, 1e-310, 1e300, -1e300, math.inf, -math.inf, math.nan]
 
 
+@pytest.mark.parametrize("name", ["atan2", "hypot"])
 @pytest.mark.parametrize("y", SPECIAL)
 @pytest.mark.parametrize("x", SPECIAL)
-def test_atan2_special_values_as_c99(y, x):
-    ours, ref = vm.atan2(y, x), math.atan2(y, x)
+def test_special_values_as_c99(name, y, x):
+    ours, ref = getattr(vm, name)(y, x), getattr(math, name)(y, x)
     if math.isnan(ref):
         assert math.isnan(ours)
     else:
         assert _ulps(ours, ref) <= 1.0 and math.copysign(1.0, ours) == math.copysign(1.0, ref)
         if x == 0.0 or y == 0.0 or math.isinf(x) or math.isinf(y):
-            assert ours == ref  # the axis directions and the diagonals at infinity are exact
-
-
-@pytest.mark.parametrize("y", SPECIAL)
-@pytest.mark.parametrize("x", SPECIAL)
-def test_hypot_special_values_as_c99(y, x):
-    ours, ref = vm.hypot(x, y), math.hypot(x, y)
-    if math.isnan(ref):
-        assert math.isnan(ours)
-    else:
-        assert _ulps(ours, ref) <= 1.0
+            assert ours == ref  # on the axes and at infinity the answer is exact

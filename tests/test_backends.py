@@ -450,3 +450,31 @@ def test_large_batches_run_in_spans_that_agree_with_one_loop(monkeypatch):
     zero[-1] = 0.0  # 0/0 in the last span only: reported, with no pass over the result
     out, finite = _fused.run(quat.normalize, (zero,), {})
     assert not finite and np.isnan(out[-1]).all() and np.isfinite(out[:-1]).all()
+
+
+_FORK_SCRIPT = """
+import os, sys
+import numpy as np
+import xyzw as xw
+v = np.random.default_rng(3).standard_normal((120_000, 3))
+r = xw.Rotation.random(120_000, rng=4)
+want = r.apply(v)  # the parent's pool of span threads exists from here on
+pid = os.fork()
+if pid == 0:
+    os._exit(0 if np.array_equal(r.apply(v), want) else 3)
+_, status = os.waitpid(pid, 0)
+sys.exit(os.waitstatus_to_exitcode(status))
+"""
+
+
+def test_a_forked_child_runs_large_batches_on_its_own_threads():
+    """The parent's pool of span threads does not exist in a forked child: the child makes its own (no hang)."""
+    pytest.importorskip("numba")
+    import subprocess
+    import sys
+
+    try:
+        done = subprocess.run([sys.executable, "-c", _FORK_SCRIPT], timeout=60, capture_output=True, text=True)
+    except subprocess.TimeoutExpired:
+        pytest.fail("the forked child hung on the fused loops' thread pool")
+    assert done.returncode == 0, done.stderr

@@ -152,6 +152,8 @@ def _module(src: str) -> Any:
 
 
 _pool: list[Any] = []
+# a forked child inherits the pool but not its threads: it makes its own
+os.register_at_fork(after_in_child=_pool.clear)
 
 
 def _threads() -> int:

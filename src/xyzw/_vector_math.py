@@ -9,11 +9,12 @@ source into each generated module under ``numba.njit(inline="always")``.
 Every branch is a conditional expression with both sides computed, which
 numba lowers to a select.
 
-Accuracy: ``atan2`` within 0.59 ulp of the true angle over 4·10⁶ inputs
-(libm's 0.52 on the same), the signs of zero, the infinities and NaN as in
-C99; ``hypot`` within 1 ulp, with no overflow or underflow of the squares
-(``tests/test_vector_math.py`` checks both against libm). Each is about
-three times faster than libm's call in a loop over 10⁶ values.
+Accuracy (``tools/vector_math_accuracy.py``): over 4·10⁶ inputs ``atan2``
+differs from libm's on 0.3 % of them, by at most 1 ulp, and is within 0.59
+ulp of the true angle on the 200 inputs where they differ most (libm within
+0.52 there), three times faster in a loop. The signs of zero, the infinities
+and NaN are as in C99. ``hypot`` is within 1 ulp, with no overflow or underflow
+of the squares. ``tests/test_vector_math.py`` checks both against libm.
 """
 
 from __future__ import annotations

@@ -152,8 +152,9 @@ def _module(src: str) -> Any:
 
 
 _pool: list[Any] = []
-# a forked child inherits the pool but not its threads: it makes its own
-os.register_at_fork(after_in_child=_pool.clear)
+# a forked child inherits the pool but not its threads: it makes its own (no fork, no hook, on Windows)
+if hasattr(os, "register_at_fork"):
+    os.register_at_fork(after_in_child=_pool.clear)
 
 
 def _threads() -> int:

@@ -81,13 +81,14 @@ def _vector_math(body: list[str]) -> tuple[str, list[str]]:
     """The branch-free atan2 and hypot (:mod:`xyzw._vector_math`) as module source, and the body calling them."""
     from . import _vector_math as vm
 
-    if not _vector_src:
-        _vector_src.append("".join(f'@numba.njit(inline="always")\n{inspect.getsource(f)}\n\n' for f in vm.SOURCES))
     calls = [f"math.{name}(" for name in vm.FUNCTIONS]
-    used = any(c in line for line in body for c in calls)
+    if not any(c in line for line in body for c in calls):
+        return "", body
+    if not _vector_src:  # read from the installed source, so only kernels that call them need it
+        _vector_src.append("".join(f'@numba.njit(inline="always")\n{inspect.getsource(f)}\n\n' for f in vm.SOURCES))
     for name in vm.FUNCTIONS:
         body = [line.replace(f"math.{name}(", f"{name}(") for line in body]
-    return (_vector_src[0] if used else ""), body
+    return _vector_src[0], body
 
 
 def _codegen(prog: Any, in_names: list[list[str]], out: Any, strides: tuple[int, ...]) -> tuple[str, int, bool]:

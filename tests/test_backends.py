@@ -478,3 +478,23 @@ def test_a_forked_child_runs_large_batches_on_its_own_threads():
     except subprocess.TimeoutExpired:
         pytest.fail("the forked child hung on the fused loops' thread pool")
     assert done.returncode == 0, done.stderr
+
+
+def test_fused_path_without_the_vector_math_source(monkeypatch):
+    """If the vector math's source cannot be read, only kernels that call atan2 or hypot fall back."""
+    pytest.importorskip("numba")
+    import inspect
+
+    from xyzw import _fused
+
+    def unreadable(obj):
+        raise OSError("no source")
+
+    monkeypatch.setattr(inspect, "getsource", unreadable)
+    monkeypatch.setattr(_fused, "_vector_src", [])
+    monkeypatch.setattr(_fused, "_programs", {})
+    monkeypatch.setattr(_fused, "_unfusable", set())
+    q = np.random.default_rng(14).standard_normal((30_000, 4))
+    q /= np.linalg.norm(q, axis=-1, keepdims=True)
+    assert _fused.run(quat.mul, (q, q), {}) is not None
+    assert _fused.run(_euler_zyx, (q,), {}) is None  # the component path computes it instead

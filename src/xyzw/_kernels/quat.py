@@ -67,7 +67,11 @@ def norm(q: Q) -> Any:
 
 def normalize(q: Q) -> Q:
     """q / ‖q‖, exact for tiny and huge scales (then divided by the largest component first)."""
-    k = num.safe_scale(_sum_squares(q), *q)
+    return _normalize(q, _sum_squares(q))
+
+
+def _normalize(q: Q, sum_squares: Any) -> Q:
+    k = num.safe_scale(sum_squares, *q)
     w, x, y, z = q[0] * k, q[1] * k, q[2] * k, q[3] * k
     n = num.sqrt(w * w + x * x + y * y + z * z)
     return (w / n, x / n, y / n, z / n)
@@ -83,8 +87,9 @@ def normalize_rotation(q: Q, tol: Any) -> Q:
     """
     if num.has_gradients(*q):
         return normalize(q)
-    keep = num.abs(_sum_squares(q) - 1.0) <= tol
-    n = normalize(q)
+    s = _sum_squares(q)
+    keep = num.abs(s - 1.0) <= tol
+    n = _normalize(q, s)
     return (num.guard(keep, q[0], n[0]), num.guard(keep, q[1], n[1]), num.guard(keep, q[2], n[2]), num.guard(keep, q[3], n[3]))
 
 

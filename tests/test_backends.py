@@ -423,7 +423,7 @@ def test_fused_loops_are_vectorised(kernel, reference):
 def test_large_batches_run_in_spans_that_agree_with_one_loop(monkeypatch):
     """Batches past XYZW_FUSED_PARALLEL_MIN run the same loop in one span per core, bit for bit."""
     pytest.importorskip("numba")
-    from xyzw import _fused
+    from xyzw import _fused, _lift
 
     q = np.random.default_rng(13).standard_normal((30_001, 4))
     one = np.asarray(_fused.run(quat.mul, (q, q[:1]), {})[0])
@@ -437,15 +437,15 @@ def test_large_batches_run_in_spans_that_agree_with_one_loop(monkeypatch):
 
         return original(counted, flat, strides, out)
 
-    monkeypatch.setattr(_fused, "_PARALLEL_MIN", 1000)
+    monkeypatch.setattr(_lift, "SPAN_MIN", 1000)
     monkeypatch.setattr(_fused, "_threads", lambda: 3)
     monkeypatch.setattr(_fused, "_spread", spy)
-    monkeypatch.setattr(_fused, "_pool", [])
+    monkeypatch.setattr(_lift, "_pool", [])
     spans, finite = _fused.run(quat.mul, (q, q[:1]), {})
     assert finite
     assert sorted(calls) == [10_000, 10_000, 10_001]
     np.testing.assert_array_equal(spans, one)
-    assert len(_fused._pool) == 1 and _fused._pool[0]._max_workers == 2
+    assert len(_lift._pool) == 1 and _lift._pool[0]._max_workers >= 2
     zero = q.copy()
     zero[-1] = 0.0  # 0/0 in the last span only: reported, with no pass over the result
     out, finite = _fused.run(quat.normalize, (zero,), {})

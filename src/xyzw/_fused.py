@@ -29,9 +29,6 @@ import numpy as np
 from ._trace import Tracer, literal, trace
 
 _state = {"enabled": os.environ.get("XYZW_FUSED", "1") != "0", "min": int(os.environ.get("XYZW_FUSED_MIN", "20000"))}
-# every core (numba's thread count) from this size on, in spans of at least half of it; only from the main
-# thread, so that Dask's and the user's own worker threads do not oversubscribe the cores
-_PARALLEL_MIN = int(os.environ.get("XYZW_FUSED_PARALLEL_MIN", "50000"))
 _programs: dict[Any, Any] = {}
 _unfusable: set[Any] = set()
 _loops: dict[str, Any] = {}
@@ -152,41 +149,24 @@ def _module(src: str) -> Any:
     return mod
 
 
-_pool: list[Any] = []
-# a forked child inherits the pool but not its threads: it makes its own (no fork, no hook, on Windows)
-if hasattr(os, "register_at_fork"):
-    os.register_at_fork(after_in_child=_pool.clear)
-
-
 def _threads() -> int:
     return max(1, int(getattr(_numba.config, "NUMBA_NUM_THREADS", 1) or 1))
 
 
 def _spread(loop: Any, flat: list[Any], strides: Sequence[int], out: Any) -> bool:
-    """Run the loop over ``out``'s rows, in one contiguous span per core for large batches.
+    """Run the loop over ``out``'s rows, in one contiguous span per core for large batches
+    (:func:`xyzw._lift.spread`); returns whether any output is non-finite.
 
     The spans run the same serial loop (it releases the GIL), so each is the
     vectorised code: numba's ``prange`` version of a large kernel was not
     vectorised and ran slower on two cores than the serial loop on one.
-    Returns whether any output is non-finite.
     """
-    n = out.shape[0]
-    k = min(_threads(), n // max(1, _PARALLEL_MIN // 2))
-    if n < _PARALLEL_MIN or k < 2 or threading.current_thread() is not threading.main_thread():
-        return bool(loop(*flat, out))
-    if not _pool:
-        from concurrent.futures import ThreadPoolExecutor
+    from ._lift import spread
 
-        _pool.append(ThreadPoolExecutor(max_workers=_threads() - 1, thread_name_prefix="xyzw-fused"))
-    cuts = [n * c // k for c in range(k + 1)]
-
-    def span(c: int) -> bool:
-        lo, hi = cuts[c], cuts[c + 1]
+    def span(lo: int, hi: int) -> bool:
         return bool(loop(*(x[lo:hi] if st else x for x, st in zip(flat, strides, strict=True)), out[lo:hi]))
 
-    futures = [_pool[0].submit(span, c) for c in range(1, k)]
-    bad = span(0)
-    return any([f.result() for f in futures]) or bad
+    return any(spread(out.shape[0], span, _threads()))
 
 
 def compiled(

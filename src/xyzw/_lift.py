@@ -5,11 +5,16 @@ floats, so kernels on single values run without NumPy overhead; larger
 batches become one array per component. ``join`` broadcasts components of
 different batch shapes (kernels may return constants such as ``0.0``).
 :func:`flatten` and :func:`run_blocked` run a large NumPy batch a
-cache-sized block at a time (and give the fused loops their flat inputs).
+cache-sized block at a time (and give the fused loops their flat inputs,
+which :func:`spread` runs in one span per core).
 """
 
 from __future__ import annotations
 
+import contextvars
+import os
+import threading
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
@@ -166,6 +171,46 @@ def flatten(arrays: tuple[Any, ...], params: dict[str, Any], matrix: tuple[bool,
 
 
 BLOCK = 8192
+
+
+# large batches over every core from this size on, in spans of at least half of it; only from the main thread,
+# so that Dask's and the user's own worker threads do not oversubscribe the cores
+SPAN_MIN = int(os.environ.get("XYZW_FUSED_PARALLEL_MIN", "50000"))
+_pool: list[Any] = []
+# a forked child inherits the pool but not its threads: it makes its own (no fork, no hook, on Windows)
+if hasattr(os, "register_at_fork"):
+    os.register_at_fork(after_in_child=_pool.clear)
+
+
+def cores() -> int:
+    """The cores this process may run on."""
+    affinity = getattr(os, "sched_getaffinity", None)
+    return len(affinity(0)) if affinity is not None else os.cpu_count() or 1
+
+
+def spread(n: int, span: Callable[[int, int], Any], threads: int) -> list[Any]:
+    """``span(lo, hi)`` over contiguous parts of ``range(n)``, one per thread, in order (the fused loops' spans).
+
+    Fewer than :data:`SPAN_MIN` elements, a call from a thread other than the
+    main one and ``threads < 2`` run in one part. The first part runs in this
+    thread, the others on a small pool, each in a copy of this thread's
+    context (NumPy's ``errstate`` with it). Only for work that releases the
+    GIL: the NumPy blocks of :func:`run_blocked` ran up to twice as slow spread
+    over two threads, each array operation being too short.
+    """
+    k = min(threads, n // max(1, SPAN_MIN // 2))
+    if n < SPAN_MIN or k < 2 or threading.current_thread() is not threading.main_thread():
+        return [span(0, n)]
+    if not _pool or _pool[0]._max_workers < k - 1:
+        from concurrent.futures import ThreadPoolExecutor
+
+        if _pool:
+            _pool[0].shutdown(wait=False)
+        _pool[:] = [ThreadPoolExecutor(max_workers=max(k, cores()) - 1, thread_name_prefix="xyzw-span")]
+    cuts = [n * c // k for c in range(k + 1)]
+    futures = [_pool[0].submit(contextvars.copy_context().run, span, cuts[c], cuts[c + 1]) for c in range(1, k)]
+    first = span(cuts[0], cuts[1])
+    return [first, *(f.result() for f in futures)]
 
 
 def run_blocked(kernel: Any, flat: Flat, out: str, dtype: Any) -> Any:

@@ -99,15 +99,23 @@ def _check_trailing(shape: tuple[int, ...], name: str, trailing: tuple[int, ...]
         raise ShapeError(f"Expected `{name}` to have shape {expected}, got {tuple(shape)}")
 
 
+def sum_is_finite(a: Any) -> bool:
+    """Whether the sum of a floating NumPy array is finite: one pass, no temporary.
+
+    NaN and inf poison the sum, so True means every entry is finite; False
+    means one is not, or that finite entries overflowed the sum (then check exactly).
+    """
+    if a.size <= 16:  # a single value: on Python floats, cheaper than a NumPy reduction
+        return math.isfinite(sum(a.ravel().tolist()))
+    with np.errstate(all="ignore"):
+        return bool(np.isfinite(np.add.reduce(a, axis=None)))
+
+
 def check_finite(a: Any, name: str, n_trailing: int = 0) -> None:
     """Raise :class:`NonFiniteError` naming the batch indices where ``a`` holds NaN or inf."""
     if isinstance(a, np.ndarray):
-        if a.size <= 16 and a.dtype.kind == "f" and math.isfinite(sum(a.ravel().tolist())):
-            return  # a single value: NaN and inf poison the sum of Python floats (an overflow only sends it on)
-        if a.size > 64 and a.dtype.kind == "f":
-            with np.errstate(all="ignore"):
-                if np.isfinite(np.add.reduce(a, axis=None)):  # one pass, no temporary: NaN and inf poison the sum
-                    return
+        if a.dtype.kind == "f" and sum_is_finite(a):
+            return
         if a.size and not np.isfinite(a).all():
             bad: Any = ~np.isfinite(a)
             if n_trailing:

@@ -53,9 +53,10 @@ def available() -> bool:
     return bool(_numba)
 
 
-def enabled() -> bool:
-    """Whether large NumPy batches take the fused loops (turned on, and numba importable)."""
-    return bool(_state["enabled"]) and available()
+def applies(size: int) -> bool:
+    """Whether a NumPy batch of ``size`` numbers takes the fused loops (:func:`xyzw._value.call`'s test:
+    large enough, turned on, numba importable)."""
+    return size >= _state["min"] and bool(_state["enabled"]) and available()
 
 
 def cache_dir() -> Path:

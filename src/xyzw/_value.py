@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import math
 import struct
 import threading
 from typing import Any
@@ -303,10 +302,7 @@ def call_finite(kernel: Any, *arrays: Any, **kwargs: Any) -> tuple[Any, bool | N
     if known is not None:
         return res, known
     if isinstance(res, np.ndarray):
-        if res.size <= 16:  # NaN and inf poison a sum of Python floats (an overflow only sends it on)
-            return res, math.isfinite(sum(res.ravel().tolist()))
-        with np.errstate(all="ignore"):
-            return res, bool(np.isfinite(np.add.reduce(res, axis=None)))
+        return res, _checks.sum_is_finite(res)
     return res, None
 
 
@@ -337,17 +333,9 @@ def _scalar(kernel: Any, comps: list[Any], params: dict[str, Any]) -> Any:
     from ._fused import scalar_function
 
     widths = tuple(len(c) for c in comps)
-    if all(not isinstance(v, float) for v in params.values()):
-        plain_key = (kernel, widths, tuple(params.items()))
-        fn = _traced_fns.get(plain_key, False)
-        if fn is False:
-            fn = _traced_fns[plain_key] = scalar_function(kernel, widths, (False,) * len(comps), params, ())
-        if fn is None:
-            return kernel(*comps, **params)
-        return fn(*comps[0]) if len(comps) == 1 else fn(*(x for c in comps for x in c))
     # float parameters become arguments of the traced function (a tolerance, an angle): cached by their names
     dyn = {k: float(v) for k, v in params.items() if isinstance(v, (float, np.floating)) and not isinstance(v, bool)}
-    static = {k: v for k, v in params.items() if k not in dyn}
+    static = {k: v for k, v in params.items() if k not in dyn} if dyn else params
     try:
         key: Any = (kernel, widths, tuple(static.items()), tuple(dyn))
         fn = _traced_fns.get(key, False)
@@ -359,6 +347,8 @@ def _scalar(kernel: Any, comps: list[Any], params: dict[str, Any]) -> Any:
             _traced_fns[key] = fn
     if fn is None:
         return kernel(*comps, **params)
+    if len(comps) == 1 and not dyn:
+        return fn(*comps[0])
     return fn(*(x for c in comps for x in c), *dyn.values())
 
 

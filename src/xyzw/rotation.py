@@ -47,12 +47,11 @@ def _normalized(a: Any, name: str, kernel: Any) -> Any:
     except ZeroDivisionError:  # a single value runs on Python floats, where 0/0 raises
         _checks.check_finite(a, name, 1)
         raise DegenerateInputError(f"Cannot normalize `{name}`: zero norm at batch index [()]") from None
-    if clean is None:
+    if clean is None:  # another library's array: a zero quaternion comes out NaN (0/0)
         host = _checks.host(out)
-        if host is None:  # lazy: a zero quaternion comes out NaN (0/0)
+        if host is None:  # lazy: it stays NaN
             return out
-        with np.errstate(all="ignore"):
-            clean = bool(np.isfinite(np.add.reduce(host, axis=None))) if host.size else True
+        clean = _checks.sum_is_finite(host)
     if not clean:
         _checks.check_finite(a, name, 1)
         zero = np.all(_checks.to_numpy(a) == 0, axis=-1)
@@ -355,7 +354,7 @@ class Rotation(Lazy):
         check = None if unchecked is None else (v, unchecked, 1)
         if not self.shape and isinstance(v, np.ndarray) and v.ndim > 1:
             m = np.asarray(self.as_matrix())
-            if v.size < 3 * _fused._state["min"] or not _fused.enabled():
+            if not _fused.applies(v.size):
                 # NumPy hands v Rᵀ to BLAS, on every core: ten times the component kernel's speed
                 if check is not None:
                     _checks.check_finite(*check)

@@ -1,7 +1,6 @@
 """Every kernel gives the same numbers on Python floats, NumPy and array_api_strict (and sympy)."""
 
 import math
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -408,15 +407,18 @@ def test_fused_loops_are_vectorised(kernel, reference):
         pytest.skip("the SIMD check reads x86-64 LLVM IR")
     q = np.random.default_rng(12).standard_normal((64, 4))
     q /= np.linalg.norm(q, axis=-1, keepdims=True)
-    mod, width, _scalar_out = _fused.compiled(kernel, (4,), (False,), {}, (), (1,))
+    loop, width, _scalar_out = _fused.compiled(kernel, (4,), (False,), {}, (), (1,))
     ns: dict = {}
-    src = Path(mod.__file__).read_text().replace("cache=True", "cache=False")  # numba cannot inspect cached code
-    exec(compile(src, "fused_loop", "exec"), ns)
+    exec(compile(loop.njit_source.replace("cache=True", "cache=False"), "fused_loop", "exec"), ns)  # numba cannot inspect cached code
     out = np.empty((64, width))
     ns["loop"](q, out)
-    ir = "".join(ns["loop"].inspect_llvm().values())
-    assert " x double>" in ir  # vector registers of doubles
-    assert "@atan2" not in ir and "@hypot" not in ir
+    exec(compile(loop.cfunc_source, "fused_cfunc", "exec"), ns)  # the native library's code
+    for ir in ("".join(ns["loop"].inspect_llvm().values()), ns["cloop"].inspect_llvm()):
+        assert " x double>" in ir  # vector registers of doubles
+        assert "@atan2" not in ir and "@hypot" not in ir
+    ran = np.empty((64, width))
+    assert loop(q, ran) is False  # the native library where it could be built, else numba's loop
+    np.testing.assert_array_equal(ran, out)
     np.testing.assert_allclose(out, reference(q), rtol=1e-14, atol=1e-15)
 
 

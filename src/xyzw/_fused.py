@@ -1,11 +1,13 @@
 """The fused backend (``pip install 'xyzw[fast]'``): each kernel compiled into one loop.
 
-A kernel is traced once (:mod:`xyzw._trace`) into straight-line code; the code
-is written into a module in the cache folder and compiled by numba into a
-loop over the batch, with numba's on-disk cache, so later processes load it
-instead of compiling; large batches run that loop in one span per core. The
-kernel source stays the only statement of each formula; tests assert both
-paths agree.
+A kernel is traced once (:mod:`xyzw._trace`) into straight-line code; numba
+compiles that code into a loop over the batch. Where a C compiler is at hand
+(Linux), the loop's machine code is linked into a shared library in the cache
+folder (:mod:`xyzw._native`), which later processes load with ctypes without
+importing numba; otherwise the loop is a module in the cache folder compiled
+with numba's own on-disk cache. Large batches run the loop in one span per
+core. The kernel source stays the only statement of each formula; tests
+assert both paths agree.
 
 NumPy batches of at least ``XYZW_FUSED_MIN`` elements (default 20,000) take
 this path when numba is installed. ``XYZW_FUSED=0`` (or
@@ -26,6 +28,7 @@ from typing import Any
 
 import numpy as np
 
+from . import _native
 from ._trace import Tracer, literal, trace
 
 _state = {"enabled": os.environ.get("XYZW_FUSED", "1") != "0", "min": int(os.environ.get("XYZW_FUSED_MIN", "20000"))}
@@ -42,14 +45,10 @@ def set_fused(enabled: bool) -> None:
 
 
 def available() -> bool:
+    """Whether numba is installed (found without importing it: a loop built before loads without numba)."""
     global _numba
     if _numba is None:
-        try:
-            import numba
-
-            _numba = numba
-        except ImportError:
-            _numba = False
+        _numba = importlib.util.find_spec("numba") is not None
     return bool(_numba)
 
 
@@ -89,7 +88,25 @@ def _vector_math(body: list[str]) -> tuple[str, list[str]]:
     return _vector_src[0], body
 
 
-def _codegen(prog: Any, in_names: list[list[str]], out: Any, strides: tuple[int, ...]) -> tuple[str, int, bool]:
+class Loop:
+    """One kernel's loop over a flat batch: ``loop(*inputs, out)`` returns whether any output is non-finite.
+
+    ``native`` tells whether it is this machine's shared library (:mod:`xyzw._native`, called through
+    ctypes, no numba import) or numba's compiled function.
+    """
+
+    __slots__ = ("call", "cfunc_source", "native", "njit_source")
+
+    def __init__(self, call: Any, native: bool, njit_source: str, cfunc_source: str) -> None:
+        self.call, self.native, self.njit_source, self.cfunc_source = call, native, njit_source, cfunc_source
+
+    def __call__(self, *arrays: Any) -> bool:
+        return bool(self.call(*arrays))
+
+
+def _codegen(prog: Any, in_names: list[list[str]], out: Any, strides: tuple[int, ...]) -> tuple[str, str, int, bool]:
+    """(numba ``njit`` module source, numba ``cfunc`` module source, output width, scalar output) of a
+    traced kernel: the same loop body, over arrays or over raw pointers."""
     outs = out if isinstance(out, tuple) else (out,)
     refs = []
     for o in outs:
@@ -99,15 +116,14 @@ def _codegen(prog: Any, in_names: list[list[str]], out: Any, strides: tuple[int,
             refs.append(literal(float(o)))
         else:
             raise TypeError("kernel output is not traceable")
-    n_in = len(in_names)
-    args = ", ".join(f"x{i}" for i in range(n_in))
+    n_in, width = len(in_names), len(refs)
     # every array is read flat with compile-time strides (a broadcast input at offset j, the others at
     # width * i + j): constant-stride accesses are what LLVM vectorises (2-D indexing carries runtime strides)
     body = [
         f"{c} = f{i}[{f'{len(comps)} * i + {j}' if strides[i] else j}]" for i, comps in enumerate(in_names) for j, c in enumerate(comps)
     ]
     body += prog.lines
-    body += [f"of[{len(refs)} * i + {j}] = {r}" for j, r in enumerate(refs)]
+    body += [f"of[{width} * i + {j}] = {r}" for j, r in enumerate(refs)]
     # r - r is 0 for a finite r and NaN for inf or NaN: an "or" over the batch, which LLVM vectorises, tells
     # the callers that check their results whether any is non-finite without another pass over memory
     traced_refs = [r for r, o in zip(refs, outs, strict=True) if isinstance(o, Tracer) and not o.boolean]
@@ -115,19 +131,35 @@ def _codegen(prog: Any, in_names: list[list[str]], out: Any, strides: tuple[int,
         body += [f"nf = {' + '.join(f'({r} - {r})' for r in traced_refs)}", "bad = bad | (nf != nf)"]
     helpers, body = _vector_math(body)
     inner = "".join(f"        {line}\n" for line in body)
+    head = f"import math\n\nimport numba\n\n\n{helpers}"
+    args = ", ".join(f"x{i}" for i in range(n_in))
     flats = "".join(f"    f{i} = x{i}.reshape(-1)\n" for i in range(n_in)) + "    of = out.reshape(-1)\n"
-    src = (
-        "import math\n\nimport numba\n\n\n"
-        f"{helpers}"
-        '@numba.njit(cache=True, error_model="numpy", nogil=True)\n'
-        f"def loop({args}, out):\n"
-        f"{flats}"
-        "    bad = False\n"
-        "    for i in range(out.shape[0]):\n"
-        f"{inner}"
-        "    return bad\n"
+    njit_src = (
+        f'{head}@numba.njit(cache=True, error_model="numpy", nogil=True)\n'
+        f"def loop({args}, out):\n{flats}    bad = False\n    for i in range(out.shape[0]):\n{inner}    return bad\n"
     )
-    return src, len(refs), not isinstance(out, tuple)
+    pointers = ", ".join(["CPointer(float64)"] * (n_in + 1))
+    views = "".join(
+        f"    f{i} = numba.carray(p{i}, ({len(comps)} * n,))\n" if strides[i] else f"    f{i} = numba.carray(p{i}, ({len(comps)},))\n"
+        for i, comps in enumerate(in_names)
+    )
+    views += f"    of = numba.carray(pout, ({width} * n,))\n"
+    cfunc_src = (
+        f'{head}@numba.cfunc("int32({pointers}, int64)", error_model="numpy")\n'
+        f"def cloop({''.join(f'p{i}, ' for i in range(n_in))}pout, n):\n{views}    bad = False\n    for i in range(n):\n{inner}"
+        "    return 1 if bad else 0\n"
+    )
+    return njit_src, cfunc_src, width, not isinstance(out, tuple)
+
+
+def _pointers(fn: Any) -> Any:
+    """A native loop over C-contiguous float64 arrays (the flat inputs and the output, or rows of them)."""
+
+    def call(*arrays: Any) -> int:
+        out = arrays[-1]
+        return int(fn(*(a.__array_interface__["data"][0] for a in arrays), out.shape[0]))
+
+    return call
 
 
 def _module(src: str) -> Any:
@@ -151,7 +183,13 @@ def _module(src: str) -> Any:
 
 
 def _threads() -> int:
-    return max(1, int(getattr(_numba.config, "NUMBA_NUM_THREADS", 1) or 1))
+    """numba's thread count (``NUMBA_NUM_THREADS``, else every core), read without importing numba."""
+    from ._lift import cores
+
+    try:
+        return max(1, int(os.environ.get("NUMBA_NUM_THREADS") or cores()))
+    except ValueError:
+        return cores()
 
 
 def _spread(loop: Any, flat: list[Any], strides: Sequence[int], out: Any) -> bool:
@@ -170,6 +208,19 @@ def _spread(loop: Any, flat: list[Any], strides: Sequence[int], out: Any) -> boo
     return any(spread(out.shape[0], span, _threads()))
 
 
+def _loop(njit_src: str, cfunc_src: str, n_in: int) -> Loop:
+    """This machine's native library for the loop when there is one or it can be built, else numba's loop."""
+    name = f"xyzw_fused_{hashlib.sha256(cfunc_src.encode()).hexdigest()[:20]}"
+    if _native.enabled():
+        base = cache_dir()
+        fn = _native.load(base, name, n_in + 1)
+        if fn is None and not _native.failed_before(base, name):
+            fn = _native.build(base, name, cfunc_src, n_in + 1)
+        if fn is not None:
+            return Loop(_pointers(fn), True, njit_src, cfunc_src)
+    return Loop(_module(njit_src).loop, False, njit_src, cfunc_src)
+
+
 def compiled(
     kernel: Any,
     widths: tuple[int, ...],
@@ -177,8 +228,8 @@ def compiled(
     static: dict[str, Any],
     dyn_names: tuple[str, ...],
     strides: tuple[int, ...],
-) -> tuple[Any, int, bool]:
-    """(module with the loop, output width, scalar output) for a kernel signature and stride pattern."""
+) -> tuple[Loop, int, bool]:
+    """(the loop, output width, scalar output) for a kernel signature and stride pattern."""
     key = (_key(kernel, widths, bare, static, dyn_names), strides)
     hit = _programs.get(key)
     if hit is not None:
@@ -190,10 +241,10 @@ def compiled(
             return kernel(*xs[:n_pos], **static, **dict(zip(dyn_names, xs[n_pos:], strict=True)))
 
         prog, names, out = trace(wrapped, widths, bare, {})
-        src, width, scalar_out = _codegen(prog, names, out, strides)
-        mod = _module(src)
-        _programs[key] = (mod, width, scalar_out)
-        return mod, width, scalar_out
+        njit_src, cfunc_src, width, scalar_out = _codegen(prog, names, out, strides)
+        entry = (_loop(njit_src, cfunc_src, len(names)), width, scalar_out)
+        _programs[key] = entry
+        return entry
 
 
 def run(kernel: Any, arrays: tuple[Any, ...], params: dict[str, Any], matrix: tuple[bool, ...] | None = None) -> Any:
@@ -212,9 +263,9 @@ def run(kernel: Any, arrays: tuple[Any, ...], params: dict[str, Any], matrix: tu
     if sig in _unfusable:
         return None
     try:
-        mod, width, scalar_out = compiled(kernel, tuple(widths), tuple(bare), static, tuple(dyn), tuple(strides))
+        loop, width, scalar_out = compiled(kernel, tuple(widths), tuple(bare), static, tuple(dyn), tuple(strides))
         out = np.empty((n, width))
-        bad = _spread(mod.loop, flat, strides, out)
+        bad = _spread(loop, flat, strides, out)
     except MemoryError:
         raise
     except Exception:  # a kernel numba cannot compile, or an unwritable cache: the component path gives the same numbers

@@ -1,0 +1,105 @@
+"""The fused loops' native libraries: built once per machine, loaded later without importing numba."""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+pytest.importorskip("numba")
+if not sys.platform.startswith("linux"):
+    pytest.skip("the native libraries are built on Linux only", allow_module_level=True)
+
+_SCRIPT = """
+import json, sys
+import numpy as np
+import xyzw as xw
+from xyzw import _fused
+r = xw.Rotation.from_quat_wxyz([0.9, 0.1, 0.2, 0.3])
+v = np.random.default_rng(0).standard_normal((30_000, 3))
+v[7] = np.nan if len(sys.argv) > 1 else v[7]
+try:
+    got = r.apply(v)
+    error = None
+except xw.NonFiniteError as exc:
+    got, error = None, str(exc)
+xw.set_fused(False)
+want = r.apply(np.nan_to_num(v))
+print(json.dumps({
+    "numba": "numba" in sys.modules,
+    "native": [loop.native for loop, _, _ in _fused._programs.values()],
+    "equal": bool(got is not None and np.allclose(got, want, rtol=1e-13, atol=1e-13)),
+    "error": error,
+}))
+"""
+
+
+def _run(cache, *args, **env):
+    done = subprocess.run(
+        [sys.executable, "-c", _SCRIPT, *args],
+        capture_output=True,
+        text=True,
+        timeout=300,
+        env={**os.environ, "XYZW_CACHE_DIR": str(cache), "XYZW_FUSED_MIN": "20000", **env},
+    )
+    assert done.returncode == 0, done.stderr
+    return json.loads(done.stdout)
+
+
+@pytest.mark.skipif(shutil.which("cc") is None, reason="no C compiler to link the libraries")
+def test_a_loop_built_once_loads_later_without_numba(tmp_path):
+    first = _run(tmp_path)
+    assert first["equal"] and first["native"] == [True] and first["numba"]  # numba compiled it
+    libraries = list((tmp_path / "fused" / "native").glob("*/*.so"))
+    assert len(libraries) == 1
+    later = _run(tmp_path)
+    assert later["equal"] and later["native"] == [True]
+    assert not later["numba"]  # loaded with ctypes: the first call costs no numba import
+    bad = _run(tmp_path, "nan")  # the loop's non-finite flag still reaches the check that names the index
+    assert "7" in bad["error"] and not bad["numba"]
+
+
+def test_without_a_compiler_the_loops_run_through_numba(tmp_path):
+    res = _run(tmp_path, CC="xyzw-no-such-compiler")
+    assert res["equal"] and res["native"] == [False] and res["numba"]
+    assert not list((tmp_path / "fused").glob("native/*/*.so"))
+
+
+@pytest.mark.skipif(shutil.which("false") is None, reason="needs a compiler that fails")
+def test_a_failed_build_is_recorded_and_not_retried(tmp_path):
+    first = _run(tmp_path, CC="false")
+    assert first["equal"] and first["native"] == [False]
+    (marker,) = (tmp_path / "fused" / "native").glob("*/*.failed")
+    assert "false failed" in marker.read_text()
+    stamp = marker.stat().st_mtime_ns
+    again = _run(tmp_path, CC="false")
+    assert again["equal"] and again["native"] == [False] and marker.stat().st_mtime_ns == stamp
+
+
+@pytest.mark.skipif(shutil.which("cc") is None, reason="no C compiler to link the libraries")
+def test_a_damaged_library_is_rebuilt(tmp_path):
+    _run(tmp_path)
+    (library,) = (tmp_path / "fused" / "native").glob("*/*.so")
+    library.write_bytes(b"\x7fELF not really")
+    res = _run(tmp_path)
+    assert res["equal"] and res["native"] == [True]
+    assert library.read_bytes()[:4] == b"\x7fELF" and len(library.read_bytes()) > 1000
+
+
+def test_libraries_are_kept_per_cpu(monkeypatch):
+    from xyzw import _native
+
+    monkeypatch.setattr(_native, "_tag", [])
+    here = _native.tag()
+    monkeypatch.setattr(_native, "_tag", [])
+    monkeypatch.setattr(_native, "_cpu_flags", lambda: ["fpu sse2 a-different-cpu"])
+    assert _native.tag() != here
+    monkeypatch.setattr(_native, "_tag", [])
+    monkeypatch.setenv("NUMBA_CPU_NAME", "generic")
+    assert _native.tag() not in (here, None)
+    np.testing.assert_equal(len(here), 16)

@@ -187,9 +187,8 @@ def _dot(a: tuple[Any, ...], b: tuple[Any, ...]) -> Any:
 
 
 def _norm(a: tuple[Any, ...]) -> Any:
-    k = num.safe_scale(a[0] * a[0] + a[1] * a[1] + a[2] * a[2], *a)
-    x, y, z = a[0] * k, a[1] * k, a[2] * k
-    return num.sqrt(x * x + y * y + z * z) / k
+    k, _, s = num.prescaled(a[0] * a[0] + a[1] * a[1] + a[2] * a[2], *a)
+    return num.unscale(num.sqrt(s), k)
 
 
 def polar2(m: M) -> M:

@@ -267,6 +267,10 @@ def where(cond: Any, a: Any, b: Any) -> Any:
     if ns is None:
         return a if cond else b
     if ns is np:
+        if type(cond) is np.ndarray and cond.size >= _UNIFORM_MIN:
+            side = _uniform_side(cond, a, b)
+            if side is not None:
+                return side
         return np.where(cond, a, b)
     if ns is _sympy_ns or getattr(ns, "raw", False):
         return ns.where(cond, a, b)
@@ -274,6 +278,29 @@ def where(cond: Any, a: Any, b: Any) -> Any:
         return a if cond else b
     a, b = _as_arrays(ns, a, b)
     return ns.where(cond, a, b)
+
+
+_UNIFORM_MIN = 256
+
+
+def _uniform_side(cond: Any, a: Any, b: Any) -> Any:
+    """``a`` or ``b`` itself where a NumPy condition holds everywhere or nowhere and that side is already
+    what ``np.where`` would give (a float64 array of the condition's shape), else None.
+
+    Both sides are computed before the choice, so this saves only the select, a pass over the batch
+    (or block), for a count of the condition; the numbers are the same.
+    """
+    hits = np.count_nonzero(cond)
+    side = a if hits == cond.size else b if hits == 0 else None
+    other = b if side is a else a
+    if (
+        type(side) is np.ndarray
+        and side.dtype == np.float64
+        and side.shape == cond.shape
+        and (type(other) is float or (type(other) is np.ndarray and other.dtype == np.float64))
+    ):
+        return side
+    return None
 
 
 def guard(cond: Any, safe: Any, value: Any) -> Any:
@@ -325,7 +352,36 @@ def safe_scale(sum_squares: Any, *xs: Any) -> Any:
     if "float32" in str(getattr(sum_squares, "dtype", "")):  # float32 arrays of other libraries compute in float32
         lo, hi, floor = 1e-35, 1e35, 1e-37
     ok = (sum_squares > lo) & (sum_squares < hi)
+    if type(ok) is np.ndarray and ok.all():  # a whole NumPy batch (or block) in range: no scale to compute
+        return 1.0
     return where(ok, 1.0, 1.0 / maximum(scale_of(*xs), floor))
+
+
+def exactly_one(k: Any) -> bool:
+    """Whether ``k`` is known to be exactly 1 before anything is computed with it (a Python number, not an
+    array or a traced value): then multiplying or dividing by it changes nothing and can be skipped."""
+    return (type(k) is float or type(k) is int) and k == 1
+
+
+def prescaled(sum_squares: Any, *xs: Any) -> tuple[Any, tuple[Any, ...], Any]:
+    """``(k, xs·k, Σ (xs·k)²)`` with ``k`` from :func:`safe_scale`: the inputs of a norm, pre-scaled only
+    when their sum of squares would under- or overflow. With ``k`` exactly 1 they are ``xs`` and
+    ``sum_squares`` themselves (the same numbers, no pass over them); the sum is taken left to right, as
+    ``x*x + y*y + ...`` is.
+    """
+    k = safe_scale(sum_squares, *xs)
+    if exactly_one(k):
+        return k, xs, sum_squares
+    scaled = tuple(x * k for x in xs)
+    s = scaled[0] * scaled[0]
+    for x in scaled[1:]:
+        s = s + x * x
+    return k, scaled, s
+
+
+def unscale(x: Any, k: Any) -> Any:
+    """``x / k``, undoing :func:`prescaled` (nothing to do for ``k`` exactly 1)."""
+    return x if exactly_one(k) else x / k
 
 
 def clip(x: Any, lo: float, hi: float) -> Any:

@@ -60,9 +60,8 @@ def _sum_squares(q: Q) -> Any:
 
 def norm(q: Q) -> Any:
     """‖q‖ = √(w² + x² + y² + z²), pre-scaled only when the squares would under- or overflow."""
-    k = num.safe_scale(_sum_squares(q), *q)
-    w, x, y, z = q[0] * k, q[1] * k, q[2] * k, q[3] * k
-    return num.sqrt0(w * w + x * x + y * y + z * z) / k
+    k, _, s = num.prescaled(_sum_squares(q), *q)
+    return num.unscale(num.sqrt0(s), k)
 
 
 def normalize(q: Q) -> Q:
@@ -71,9 +70,8 @@ def normalize(q: Q) -> Q:
 
 
 def _normalize(q: Q, sum_squares: Any) -> Q:
-    k = num.safe_scale(sum_squares, *q)
-    w, x, y, z = q[0] * k, q[1] * k, q[2] * k, q[3] * k
-    n = num.sqrt(w * w + x * x + y * y + z * z)
+    _, (w, x, y, z), s = num.prescaled(sum_squares, *q)
+    n = num.sqrt(s)
     return (w / n, x / n, y / n, z / n)
 
 
@@ -111,9 +109,8 @@ def renormalize(q: Q) -> Q:
 
 def inverse(q: Q) -> Q:
     """q⁻¹ = q* / ‖q‖² (the course's q*/‖q‖ is a slip: the norm is squared)."""
-    k = num.safe_scale(_sum_squares(q), *q)
-    w, x, y, z = q[0] * k, q[1] * k, q[2] * k, q[3] * k
-    n2 = (w * w + x * x + y * y + z * z) / k
+    k, (w, x, y, z), s = num.prescaled(_sum_squares(q), *q)
+    n2 = num.unscale(s, k)
     return (w / n2, -x / n2, -y / n2, -z / n2)
 
 

@@ -37,9 +37,8 @@ def cross(a: V, b: V) -> V:
 
 def norm(a: V) -> Any:
     """‖a‖ = √(x² + y² + z²); tiny and huge vectors are pre-scaled, so they keep full precision."""
-    k = num.safe_scale(a[0] * a[0] + a[1] * a[1] + a[2] * a[2], *a)
-    x, y, z = a[0] * k, a[1] * k, a[2] * k
-    return num.sqrt0(x * x + y * y + z * z) / k
+    k, _, s = num.prescaled(a[0] * a[0] + a[1] * a[1] + a[2] * a[2], *a)
+    return num.unscale(num.sqrt0(s), k)
 
 
 def norm_accurate(a: V) -> Any:
@@ -48,8 +47,7 @@ def norm_accurate(a: V) -> Any:
     For conversions whose result is only as good as this norm (the rotation
     vector). Tiny and huge vectors are pre-scaled as in :func:`norm`.
     """
-    k = num.safe_scale(a[0] * a[0] + a[1] * a[1] + a[2] * a[2], *a)
-    x, y, z = a[0] * k, a[1] * k, a[2] * k
+    k, (x, y, z), _ = num.prescaled(a[0] * a[0] + a[1] * a[1] + a[2] * a[2], *a)
     px, ex = num.two_prod(x, x)
     py, ey = num.two_prod(y, y)
     pz, ez = num.two_prod(z, z)
@@ -60,14 +58,13 @@ def norm_accurate(a: V) -> Any:
     # one Newton step on the double-length square: n + (s + lo − n²) / 2n
     pn, en = num.two_prod(n, n)
     n_safe = num.guard(n == 0, 1.0, n)
-    return (n + num.guard(n == 0, 0.0, (((s - pn) - en) + lo) / (2 * n_safe))) / k
+    return num.unscale(n + num.guard(n == 0, 0.0, (((s - pn) - en) + lo) / (2 * n_safe)), k)
 
 
 def normalize(a: V) -> V:
     """a / ‖a‖ (the caller guarantees ‖a‖ > 0); one rounding per component unless pre-scaled."""
-    k = num.safe_scale(a[0] * a[0] + a[1] * a[1] + a[2] * a[2], *a)
-    x, y, z = a[0] * k, a[1] * k, a[2] * k
-    n = num.sqrt(x * x + y * y + z * z)
+    _, (x, y, z), s = num.prescaled(a[0] * a[0] + a[1] * a[1] + a[2] * a[2], *a)
+    n = num.sqrt(s)
     return (x / n, y / n, z / n)
 
 

@@ -137,3 +137,20 @@ def test_the_one_pass_finiteness_test_never_passes_a_non_finite_entry(n, dtype, 
         assert finite
     except xw.NonFiniteError as exc:
         assert not finite and "`v`" in str(exc)
+
+
+def test_a_scale_of_one_over_a_whole_batch_is_known_to_be_one():
+    s = np.linspace(0.5, 2.0, 1000)
+    assert num.one_where(s > 0.1, s) == 1.0 and num.exactly_one(num.one_where(s > 0.1, s))
+    mixed = num.one_where(s > 1.0, s)
+    np.testing.assert_array_equal(mixed, np.where(s > 1.0, 1.0, s))
+
+
+@pytest.mark.parametrize("scale", [1.0, 1e-30, 1e30])
+def test_inverses_of_scaled_and_unscaled_batches_agree_with_single_matrices(scale):
+    rng = np.random.default_rng(7)
+    m = (rng.standard_normal((600, 4, 4)) + 4 * np.eye(4)) * scale
+    batch = xw.linalg.inverse(m)
+    for i in (0, 311, 599):
+        np.testing.assert_array_equal(batch[i], xw.linalg.inverse(m[i]))
+    np.testing.assert_allclose(batch @ m, np.broadcast_to(np.eye(4), m.shape), atol=1e-13)

@@ -99,7 +99,8 @@ def inverse_checked(m: M, n: int) -> M:
     if not num.is_symbolic(s):
         # entries of moderate size are not scaled at all (dividing by s rounds every entry twice);
         # the determinant of a 4x4 of entries within 2^±24 neither over- nor underflows, even in float32
-        s = num.where((s > 2.0**-24) & (s < 2.0**24), 1.0, s)
+        s = num.one_where((s > 2.0**-24) & (s < 2.0**24), s)
+    # divided even by s = 1: on NumPy blocks that makes each entry, read a dozen times below, contiguous
     a = tuple(x / s for x in m)
     inv, d = inverse(a, n)
     if not num.is_symbolic(*a):
@@ -107,6 +108,8 @@ def inverse_checked(m: M, n: int) -> M:
     norm_a = _norm1(a, n)
     norm_inv = _norm1(inv, n)
     cond = num.guard(d == 0, math.inf, norm_a * norm_inv)
+    if num.exactly_one(s):
+        return (*inv, d, cond)
     scale_n = s
     for _ in range(n - 1):
         scale_n = scale_n * s

@@ -357,6 +357,14 @@ def safe_scale(sum_squares: Any, *xs: Any) -> Any:
     return where(ok, 1.0, 1.0 / maximum(scale_of(*xs), floor))
 
 
+def one_where(cond: Any, x: Any) -> Any:
+    """A scale factor: 1 where ``cond`` holds, else ``x``; the Python float 1.0 when ``cond`` holds over a
+    whole NumPy batch (or block), so that :func:`exactly_one` tells the kernel to skip scaling by it."""
+    if type(cond) is np.ndarray and cond.all():
+        return 1.0
+    return where(cond, 1.0, x)
+
+
 def exactly_one(k: Any) -> bool:
     """Whether ``k`` is known to be exactly 1 before anything is computed with it (a Python number, not an
     array or a traced value): then multiplying or dividing by it changes nothing and can be skipped."""

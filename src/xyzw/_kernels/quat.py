@@ -156,11 +156,15 @@ def from_matrix(m: tuple[Any, ...]) -> Q:
     """
     m00, m01, m02, m10, m11, m12, m20, m21, m22 = m
     tr = m00 + m11 + m22
-    cand_w = (1 + tr, m21 - m12, m02 - m20, m10 - m01)
+    # each difference, sum and 1 − tr once: on NumPy every one is a pass over the batch
+    d_x, d_y, d_z = m21 - m12, m02 - m20, m10 - m01
+    s_xy, s_xz, s_yz = m01 + m10, m02 + m20, m12 + m21
+    one_tr = 1 - tr
+    cand_w = (1 + tr, d_x, d_y, d_z)
     # 1 − tr + 2mᵢᵢ rounds less than 1 + mᵢᵢ − mⱼⱼ − mₖₖ on random rotations (docs/precision.md)
-    cand_x = (m21 - m12, 1 - tr + 2 * m00, m01 + m10, m02 + m20)
-    cand_y = (m02 - m20, m01 + m10, 1 - tr + 2 * m11, m12 + m21)
-    cand_z = (m10 - m01, m02 + m20, m12 + m21, 1 - tr + 2 * m22)
+    cand_x = (d_x, one_tr + 2 * m00, s_xy, s_xz)
+    cand_y = (d_y, s_xy, one_tr + 2 * m11, s_yz)
+    cand_z = (d_z, s_xz, s_yz, one_tr + 2 * m22)
     use_w = tr >= num.maximum(num.maximum(m00, m11), m22)
     use_x = (m00 >= m11) & (m00 >= m22)
     use_y = m11 >= m22
@@ -219,11 +223,12 @@ def to_axis_angle(q: Q) -> tuple[V, Any]:
 def from_rotvec(v: V) -> Q:
     """The exponential map: θ = ‖v‖, q = [cos(θ/2), sin(θ/2)/θ · v]; exactly identity at 0."""
     theta = _vec.norm(v)
+    half = theta / 2
     zero = theta == 0
     t_safe = num.guard(zero, 1.0, theta)
-    k = num.guard(zero, 0.5, num.sin(theta / 2) / t_safe)
+    k = num.guard(zero, 0.5, num.sin(half) / t_safe)
     # unit to rounding already: renormalising would only add a rounding
-    return (num.cos(theta / 2), v[0] * k, v[1] * k, v[2] * k)
+    return (num.cos(half), v[0] * k, v[1] * k, v[2] * k)
 
 
 def to_rotvec(q: Q) -> V:

@@ -100,20 +100,16 @@ def _check_trailing(shape: tuple[int, ...], name: str, trailing: tuple[int, ...]
 
 
 def sum_is_finite(a: Any) -> bool:
-    """Whether the sum (for a contiguous float32 or float64 array, the sum of squares) of a floating
-    NumPy array is finite: one pass, no temporary.
+    """Whether the sum of a floating NumPy array is finite: one pass, no temporary.
 
-    NaN and inf poison either sum, so True means every entry is finite; False
+    NaN and inf poison the sum, so True means every entry is finite; False
     means one is not, or that finite entries overflowed the sum (then check exactly).
     """
     if a.size <= 16:  # a single value: on Python floats, cheaper than a NumPy reduction
         return math.isfinite(sum(a.ravel().tolist()))
+    # not BLAS's dot of the array with itself, though it is two to three times faster: its threads then
+    # spin for a while on the other cores, and the fused loop's spans that follow ran up to 1.7x slower
     with np.errstate(all="ignore"):
-        if a.flags.c_contiguous and (a.dtype == np.float64 or a.dtype == np.float32):
-            # BLAS's dot of the array with itself is poisoned the same way, at two to three times a sum's speed
-            # (a false alarm for entries above 1e154, whose squares overflow: the exact check then clears them)
-            flat = a.reshape(-1)
-            return bool(np.isfinite(np.dot(flat, flat)))
         return bool(np.isfinite(np.add.reduce(a, axis=None)))
 
 

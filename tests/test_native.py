@@ -103,3 +103,24 @@ def test_libraries_are_kept_per_cpu(monkeypatch):
     monkeypatch.setenv("NUMBA_CPU_NAME", "generic")
     assert _native.tag() not in (here, None)
     np.testing.assert_equal(len(here), 16)
+
+
+def test_a_native_loop_refuses_arrays_it_would_read_out_of_bounds():
+    from xyzw import _fused
+    from xyzw._kernels import quat
+
+    loop, width, _ = _fused.compiled(quat.normalize, (4,), (False,), {}, (), (1,))
+    if not loop.native:
+        pytest.skip("no native library on this machine")
+    q = np.random.default_rng(1).standard_normal((100, 4))
+    out = np.empty((100, width))
+    assert loop(q, out) is False and np.allclose(np.linalg.norm(out, axis=1), 1.0)
+    for bad_q, bad_out in [
+        (q[:50], out),  # fewer input rows than output rows
+        (q[::2], out[:50]),  # strided rows
+        (q.astype(np.float32), out),
+        (q, out[:, :2]),  # an output of the wrong width
+        (q.T.copy().T, out),  # Fortran order
+    ]:
+        with pytest.raises(TypeError, match="C-contiguous float64"):
+            loop(bad_q, bad_out)

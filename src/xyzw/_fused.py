@@ -152,12 +152,20 @@ def _codegen(prog: Any, in_names: list[list[str]], out: Any, strides: tuple[int,
     return njit_src, cfunc_src, width, not isinstance(out, tuple)
 
 
-def _pointers(fn: Any) -> Any:
-    """A native loop over C-contiguous float64 arrays (the flat inputs and the output, or rows of them)."""
+def _pointers(fn: Any, widths: Sequence[int], strides: Sequence[int], width: int) -> Any:
+    """A native loop over C-contiguous float64 arrays (the flat inputs and the output, or rows of them).
+
+    The library reads and writes raw memory, so each array's layout and size is checked first: anything
+    else raises (and the caller takes the component path) instead of touching memory it does not own.
+    """
+    sizes = [(w, bool(st)) for w, st in zip(widths, strides, strict=True)] + [(width, True)]
 
     def call(*arrays: Any) -> int:
-        out = arrays[-1]
-        return int(fn(*(a.__array_interface__["data"][0] for a in arrays), out.shape[0]))
+        n = arrays[-1].shape[0]
+        for a, (w, strided) in zip(arrays, sizes, strict=True):
+            if type(a) is not np.ndarray or a.dtype != np.float64 or not a.flags.c_contiguous or a.size != (w * n if strided else w):
+                raise TypeError("a native fused loop takes C-contiguous float64 arrays of its own sizes")
+        return int(fn(*(a.__array_interface__["data"][0] for a in arrays), n))
 
     return call
 
@@ -208,16 +216,17 @@ def _spread(loop: Any, flat: list[Any], strides: Sequence[int], out: Any) -> boo
     return any(spread(out.shape[0], span, _threads()))
 
 
-def _loop(njit_src: str, cfunc_src: str, n_in: int) -> Loop:
+def _loop(njit_src: str, cfunc_src: str, widths: Sequence[int], strides: Sequence[int], width: int) -> Loop:
     """This machine's native library for the loop when there is one or it can be built, else numba's loop."""
     name = f"xyzw_fused_{hashlib.sha256(cfunc_src.encode()).hexdigest()[:20]}"
     if _native.enabled():
         base = cache_dir()
-        fn = _native.load(base, name, n_in + 1)
+        n_pointers = len(widths) + 1
+        fn = _native.load(base, name, n_pointers)
         if fn is None and not _native.failed_before(base, name):
-            fn = _native.build(base, name, cfunc_src, n_in + 1)
+            fn = _native.build(base, name, cfunc_src, n_pointers)
         if fn is not None:
-            return Loop(_pointers(fn), True, njit_src, cfunc_src)
+            return Loop(_pointers(fn, widths, strides, width), True, njit_src, cfunc_src)
     return Loop(_module(njit_src).loop, False, njit_src, cfunc_src)
 
 
@@ -242,7 +251,7 @@ def compiled(
 
         prog, names, out = trace(wrapped, widths, bare, {})
         njit_src, cfunc_src, width, scalar_out = _codegen(prog, names, out, strides)
-        entry = (_loop(njit_src, cfunc_src, len(names)), width, scalar_out)
+        entry = (_loop(njit_src, cfunc_src, [len(c) for c in names], strides, width), width, scalar_out)
         _programs[key] = entry
         return entry
 

@@ -37,7 +37,7 @@ def peers_of(rs: list[dict]) -> list[dict]:
 def batch_table(res: dict, out: list[str]) -> None:
     rows = [r for r in res["batch"] if "median_s" in r and r.get("check", "").startswith(("ok", "ref"))]
     out += ["## Batch, N = {:,} float64".format(rows[0]["n"] if rows else 0), "",
-            "| op | floor ms | xyzw ms (× floor) | xyzw-nofast ms | fastest peer | peer ms (× floor) | xyzw / peer | nofast faster than scipy, pytransform3d, pyrr |",
+            "| op | floor ms | xyzw ms (× floor) | xyzw-nofast ms | fastest peer | peer ms (× floor) | xyzw / peer | nofast faster than scipy, pytransform3d, pyrr (the fastest of them, ms) |",
             "|---|---:|---:|---:|---|---:|---:|:---:|"]  # fmt: skip
     ops = dict.fromkeys(r["op"] for r in rows)
     for op in ops:
@@ -54,9 +54,12 @@ def batch_table(res: dict, out: list[str]) -> None:
         if not peers or "xyzw" not in mine:
             continue
         best = min(peers, key=lambda r: r["median_s"])
-        slow = [r["median_s"] for r in peers if r["impl"].split("(")[0].split("-")[0] in SLOW_PEERS]
+        slow = [r for r in peers if r["impl"].split("(")[0].split("-")[0] in SLOW_PEERS]
         nofast = mine.get("xyzw-nofast")
-        beats = "yes" if nofast is not None and all(nofast < s for s in slow) else ("–" if not slow else "**no**")
+        beats = "yes" if nofast is not None and all(nofast < r["median_s"] for r in slow) else ("–" if not slow else "**no**")
+        if slow:  # the one to beat, so that a "no" says by how much
+            quickest = min(slow, key=lambda r: r["median_s"])
+            beats += f" ({quickest['impl']} {quickest['median_s'] * 1e3:.1f})"
         out.append(
             f"| {op} | {floor * 1e3:.2f} | {mine['xyzw'] * 1e3:.2f} ({mine['xyzw'] / floor:.1f}) | "
             f"{(nofast or float('nan')) * 1e3:.2f} | {best['impl']} | {best['median_s'] * 1e3:.2f} ({best['median_s'] / floor:.1f}) | "

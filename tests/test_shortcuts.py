@@ -154,3 +154,16 @@ def test_inverses_of_scaled_and_unscaled_batches_agree_with_single_matrices(scal
     for i in (0, 311, 599):
         np.testing.assert_array_equal(batch[i], xw.linalg.inverse(m[i]))
     np.testing.assert_allclose(batch @ m, np.broadcast_to(np.eye(4), m.shape), atol=1e-13)
+
+
+def test_a_result_never_shares_memory_with_the_input():
+    """A select that returns one of its sides must not hand the caller's own array back as a result."""
+    from xyzw import _value
+
+    def first_unless_negative(v):
+        return num.where(v[0] < -1e300, 0.0 * v[1], v[0])  # the condition holds nowhere: v[0] itself
+
+    v = np.random.default_rng(2).standard_normal((500, 3))
+    out = _value.call(first_unless_negative, v, out="scalar")
+    np.testing.assert_array_equal(out, v[:, 0])
+    assert not np.shares_memory(out, v)

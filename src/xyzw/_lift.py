@@ -91,6 +91,8 @@ def join(comps: Components, like: Any, trailing: tuple[int, ...] | None = None) 
 def join_scalar(c: Any, like: Any) -> Any:
     """One component -> an array of the batch shape, in the namespace and dtype of ``like``."""
     if isinstance(like, np.ndarray):
+        if isinstance(c, np.ndarray) and c.base is not None:  # a view, perhaps of the input: a result owns its memory
+            return np.array(c, dtype=like.dtype)
         return np.asarray(c, dtype=like.dtype)
     xp = num.namespace(like)
     if isinstance(c, (float, int, bool)):

@@ -133,8 +133,8 @@ def build(base: Path, name: str, source: str, n_pointers: int) -> Any:
     compiler = shutil.which(os.environ.get("CC") or "cc")
     if folder is None or compiler is None:
         return None
-    folder.mkdir(parents=True, exist_ok=True)
     try:
+        folder.mkdir(parents=True, exist_ok=True)
         namespace: dict[str, Any] = {}
         exec(compile(source, str(folder / f"{name}.py"), "exec"), namespace)
         obj = _emit_object(namespace["cloop"])

@@ -377,6 +377,8 @@ def prescaled(sum_squares: Any, *xs: Any) -> tuple[Any, tuple[Any, ...], Any]:
     ``sum_squares`` themselves (the same numbers, no pass over them); the sum is taken left to right, as
     ``x*x + y*y + ...`` is.
     """
+    if type(sum_squares) is float and _SAFE_LO < sum_squares < _SAFE_HI:  # the scalar fast path
+        return 1.0, xs, sum_squares
     k = safe_scale(sum_squares, *xs)
     if exactly_one(k):
         return k, xs, sum_squares
@@ -389,7 +391,7 @@ def prescaled(sum_squares: Any, *xs: Any) -> tuple[Any, tuple[Any, ...], Any]:
 
 def unscale(x: Any, k: Any) -> Any:
     """``x / k``, undoing :func:`prescaled` (nothing to do for ``k`` exactly 1)."""
-    return x if exactly_one(k) else x / k
+    return x if (type(k) is float or type(k) is int) and k == 1 else x / k  # exactly_one, inline: on every norm
 
 
 def clip(x: Any, lo: float, hi: float) -> Any:

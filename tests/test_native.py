@@ -124,3 +124,20 @@ def test_a_native_loop_refuses_arrays_it_would_read_out_of_bounds():
     ]:
         with pytest.raises(TypeError, match="C-contiguous float64"):
             loop(bad_q, bad_out)
+
+
+@pytest.mark.skipif(shutil.which("cc") is None, reason="no C compiler to link the libraries")
+def test_processes_building_the_same_library_at_once_both_succeed(tmp_path):
+    env = {**os.environ, "XYZW_CACHE_DIR": str(tmp_path), "XYZW_FUSED_MIN": "20000"}
+    procs = [
+        subprocess.Popen([sys.executable, "-c", _SCRIPT], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
+        for _ in range(2)
+    ]
+    results = [p.communicate(timeout=300) for p in procs]
+    for p, (out, err) in zip(procs, results, strict=True):
+        assert p.returncode == 0, err
+        res = json.loads(out)
+        assert res["equal"] and res["native"] == [True]
+    folder = tmp_path / "fused" / "native"
+    assert len(list(folder.glob("*/*.so"))) == 1 and not list(folder.glob("*/*.failed"))
+    assert not [p for p in folder.glob("*/*") if p.is_dir()]  # no temporary folder left behind

@@ -39,14 +39,12 @@ print(json.dumps({
 """
 
 
+def _env(cache, **extra):
+    return {**os.environ, "XYZW_CACHE_DIR": str(cache), "XYZW_FUSED_MIN": "20000", **extra}
+
+
 def _run(cache, *args, **env):
-    done = subprocess.run(
-        [sys.executable, "-c", _SCRIPT, *args],
-        capture_output=True,
-        text=True,
-        timeout=300,
-        env={**os.environ, "XYZW_CACHE_DIR": str(cache), "XYZW_FUSED_MIN": "20000", **env},
-    )
+    done = subprocess.run([sys.executable, "-c", _SCRIPT, *args], capture_output=True, text=True, timeout=300, env=_env(cache, **env))
     assert done.returncode == 0, done.stderr
     return json.loads(done.stdout)
 
@@ -128,9 +126,8 @@ def test_a_native_loop_refuses_arrays_it_would_read_out_of_bounds():
 
 @pytest.mark.skipif(shutil.which("cc") is None, reason="no C compiler to link the libraries")
 def test_processes_building_the_same_library_at_once_both_succeed(tmp_path):
-    env = {**os.environ, "XYZW_CACHE_DIR": str(tmp_path), "XYZW_FUSED_MIN": "20000"}
     procs = [
-        subprocess.Popen([sys.executable, "-c", _SCRIPT], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
+        subprocess.Popen([sys.executable, "-c", _SCRIPT], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=_env(tmp_path))
         for _ in range(2)
     ]
     results = [p.communicate(timeout=300) for p in procs]

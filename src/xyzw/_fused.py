@@ -34,9 +34,8 @@ from ._trace import Tracer, literal, trace
 _state = {"enabled": os.environ.get("XYZW_FUSED", "1") != "0", "min": int(os.environ.get("XYZW_FUSED_MIN", "20000"))}
 _programs: dict[Any, Any] = {}
 _unfusable: set[Any] = set()
-_loops: dict[str, Any] = {}
 _lock = threading.Lock()
-_numba: Any = None
+_numba_installed: bool | None = None
 
 
 def set_fused(enabled: bool) -> None:
@@ -46,15 +45,15 @@ def set_fused(enabled: bool) -> None:
 
 def available() -> bool:
     """Whether numba is installed (found without importing it: a loop built before loads without numba)."""
-    global _numba
-    if _numba is None:
-        _numba = importlib.util.find_spec("numba") is not None
-    return bool(_numba)
+    global _numba_installed
+    if _numba_installed is None:
+        _numba_installed = importlib.util.find_spec("numba") is not None
+    return _numba_installed
 
 
 def applies(size: int) -> bool:
     """Whether a NumPy batch of ``size`` numbers takes the fused loops (:func:`xyzw._value.call`'s test:
-    large enough, turned on, numba importable)."""
+    large enough, turned on, numba installed)."""
     return size >= _state["min"] and bool(_state["enabled"]) and available()
 
 
@@ -178,9 +177,10 @@ def _module(src: str) -> Any:
         return mod
     path = cache_dir() / f"{name}.py"
     if not path.exists():
-        tmp = path.with_name(f".{path.name}.{os.getpid()}")
-        tmp.write_text(src)
-        os.replace(tmp, path)
+        from .io import atomic_output
+
+        with atomic_output(path) as tmp:
+            tmp.write_text(src)
     spec = importlib.util.spec_from_file_location(name, path)
     if spec is None or spec.loader is None:
         raise ImportError(f"cannot load the fused module {path}")

@@ -138,8 +138,10 @@ def build(base: Path, name: str, source: str, n_pointers: int) -> Any:
         namespace: dict[str, Any] = {}
         exec(compile(source, str(folder / f"{name}.py"), "exec"), namespace)
         obj = _emit_object(namespace["cloop"])
-        with tempfile.TemporaryDirectory(dir=folder) as tmp:
-            o, c, so = Path(tmp, "loop.o"), Path(tmp, "helpers.c"), Path(tmp, "loop.so")
+        from .io import atomic_output
+
+        with tempfile.TemporaryDirectory(dir=folder) as tmp, atomic_output(folder / f"{name}.so") as so:
+            o, c = Path(tmp, "loop.o"), Path(tmp, "helpers.c")
             o.write_bytes(obj)
             c.write_text(_HELPERS_C)
             done = subprocess.run([compiler, "-shared", "-fPIC", "-O2", "-o", str(so), str(o), str(c), "-lm"],
@@ -147,7 +149,6 @@ def build(base: Path, name: str, source: str, n_pointers: int) -> Any:
             if done.returncode != 0:
                 raise OSError(f"{compiler} failed: {done.stderr.strip()[:2000]}")
             fn = _bind(so, n_pointers)  # loads before it is published
-            os.replace(so, folder / f"{name}.so")
         return fn
     except Exception as exc:  # no usable compiler, an unwritable cache, a numba that emits other helpers
         _failed.add(name)

@@ -352,15 +352,20 @@ def safe_scale(sum_squares: Any, *xs: Any) -> Any:
     if "float32" in str(getattr(sum_squares, "dtype", "")):  # float32 arrays of other libraries compute in float32
         lo, hi, floor = 1e-35, 1e35, 1e-37
     ok = (sum_squares > lo) & (sum_squares < hi)
-    if type(ok) is np.ndarray and ok.all():  # a whole NumPy batch (or block) in range: no scale to compute
+    if _everywhere(ok):  # no scale to compute
         return 1.0
     return where(ok, 1.0, 1.0 / maximum(scale_of(*xs), floor))
+
+
+def _everywhere(cond: Any) -> bool:
+    """Whether a NumPy condition holds over its whole batch (or block); False for anything else."""
+    return type(cond) is np.ndarray and bool(cond.all())
 
 
 def one_where(cond: Any, x: Any) -> Any:
     """A scale factor: 1 where ``cond`` holds, else ``x``; the Python float 1.0 when ``cond`` holds over a
     whole NumPy batch (or block), so that :func:`exactly_one` tells the kernel to skip scaling by it."""
-    if type(cond) is np.ndarray and cond.all():
+    if _everywhere(cond):
         return 1.0
     return where(cond, 1.0, x)
 

@@ -49,11 +49,8 @@ def test_round_trip_worst_case(name, dtype):
     back = ROUND_TRIPS[name](r)
     assert back.dtype == dtype
     worst = float(np.max(np.asarray(back.angle_to(r), dtype=np.float64)))
-    limit = LIMIT[dtype]
-    if name.startswith("euler") and dtype == np.float32:
-        # the grid holds rotations 1e-6 rad from gimbal lock: inside the band the bound is twice the band
-        limit = 2 * xw.euler.lock_tolerance(dtype)
-    assert worst <= limit, f"{name}: worst {worst:.3g} rad"
+    # the grid's rotations pi - 1e-6 lie outside the float32 lock band, so Euler needs no wider limit
+    assert worst <= LIMIT[dtype], f"{name}: worst {worst:.3g} rad"
 
 
 @given(rotations(), st.sampled_from(sorted(ROUND_TRIPS)))

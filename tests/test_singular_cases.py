@@ -270,8 +270,8 @@ def test_row_25_float32_gimbal_lock_detected():
 @pytest.mark.parametrize("seq, lock", [("ZYX", np.pi / 2), ("ZYX", -np.pi / 2), ("ZXZ", 0.0), ("ZXZ", np.pi)])
 @pytest.mark.parametrize("fused", [True, False])
 def test_row_25_float32_data_at_lock_is_caught_however_it_was_made(seq, lock, fused):
-    """Why the float32 band is 1e-6 rad (docs/euler.md): float32 data meant to be at lock sits up to ~3e-7 rad
-    from it (rounded angles, products, one-ulp noise in matrices); a band of scipy's 1e-7 misses most of it."""
+    """Why the float32 band is 5 ulps of pi/2, 6e-7 rad (docs/euler.md): float32 data meant to be at lock sits up
+    to 3.6e-7 rad from it (rounded angles, products, one-ulp noise in matrices); scipy's 1e-7 misses most of it."""
     rng = np.random.default_rng(25)
     n = 30_000
     a = rng.uniform(-np.pi, np.pi, (n, 3))
@@ -288,6 +288,23 @@ def test_row_25_float32_data_at_lock_is_caught_however_it_was_made(seq, lock, fu
             assert float(np.max(np.asarray(e.to_rotation().angle_to(made), dtype=np.float64))) <= 2 * xw.euler.lock_tolerance(np.float32)
     finally:
         xw.set_fused(True)
+
+
+@pytest.mark.parametrize("seq, axis, angle", [("ZXZ", "y", np.pi - 1e-6), ("ZXZ", "x", 1e-6), ("ZYX", "y", np.pi / 2 - 1e-6)])
+@pytest.mark.parametrize("fused", [True, False])
+def test_row_23_float32_rotation_1e_6_from_lock_is_outside_the_band(seq, axis, angle, fused):
+    """A float32 rotation 1e-6 rad from the lock is not at lock: its angles reproduce it to float32 rounding, as
+    scipy's do (a band of 1e-6 set its third angle to 0 and cost 1.5e-6 rad; docs/precision.md's singular grid)."""
+    r = getattr(xw.Rotation, f"about_{axis}")(np.float32(angle))
+    tilt = xw.Rotation.about_z(np.linspace(-np.pi, np.pi, 9, dtype=np.float32))
+    made = tilt @ r @ tilt.inverse() if seq == "ZXZ" else tilt @ r
+    xw.set_fused(fused)
+    try:
+        e = xw.Euler.from_rotation(made, seq, frame="intrinsic")
+    finally:
+        xw.set_fused(True)
+    assert not np.any(e.gimbal_locked())
+    assert float(np.max(np.asarray(e.to_rotation().angle_to(made), dtype=np.float64))) <= 2.5e-7
 
 
 def test_row_26_proper_euler_degenerate(dtype):

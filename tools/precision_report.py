@@ -360,13 +360,13 @@ def write(rows, n, ref_check, seconds, path):
         "the largest one, as xyzw did before, rounded each entry on the way in and again on the way out, and "
         "left xyzw 15 % above LU's worst case); only larger or smaller ones are, so that the determinant cannot "
         "over- or underflow.",
-        "- **Singular grid, float32 Euler: the one row above scipy, by decision.** Inside the gimbal-lock band "
-        "(5e-15 rad in float64, 1e-6 rad in float32, as the reliability catalogue requires) xyzw sets the third "
-        "angle to 0, by the course's rule, at a cost of up to twice the band. The grid's rotation 1e-6 rad from "
-        "the lock shows that cost. scipy computes float32 data in float64 with a 1e-7 band, which float32 data "
-        "at lock misses: such data sits up to 3.3e-7 rad from its lock. A float32 band as narrow as scipy's "
-        "would return a non-zero, noisy third angle for most float32 locks, so xyzw keeps its band and reports "
-        "this row as it is (docs/euler.md has the measurements).",
+        "- **Gimbal-lock band, float32.** Inside the band (5e-15 rad in float64, 5 float32 ulps of π/2 = 6.0e-7 "
+        "rad in float32) xyzw sets the third angle to 0, by the course's rule, at a cost of up to twice the band. "
+        "float32 data made at a lock sits up to 3.6e-7 rad from it, so the band catches it, while the grid's "
+        "rotations π − 1e-6 lie outside it and are converted exactly (a band of 1e-6, as before, cost 1.5e-6 rad "
+        "on them). A float32 rotation that is not meant to be at a lock but lies within 6e-7 rad of one still "
+        "pays up to twice its distance, 1.2e-6 rad, where scipy pays nothing; the grid holds no such rotation "
+        "(docs/euler.md).",
         "",
     ]
     path.write_text("\n".join(lines))

@@ -60,12 +60,17 @@ def parse_frame(frame: Any) -> str:
 def lock_tolerance(dtype: Any) -> float:
     """How close the middle angle must be to its singular value to count as gimbal lock.
 
-    5e-15 rad in float64 and 1e-6 rad in float32. An exact lock computes to
-    within 1.4e-15 rad (float64; 6.7e-7 rad for float32 data) of its singular
-    value, so it is always caught, and the rule "third angle = 0" costs at most
-    twice the band in rotation error: 1e-14 rad in float64, 2e-6 in float32.
+    5e-15 rad in float64 and 5·eps(float32) = 5.96e-7 rad in float32. Data
+    meant to be at a lock computes to within 1.4e-15 rad (float64) and 3.6e-7
+    rad (float32: three float32 ulps of π/2) of its singular value, so it is
+    always caught, and the rule "third angle = 0" costs at most twice the band
+    in rotation error: 1e-14 rad in float64, 1.2e-6 in float32.
     """
-    return 1e-6 if "float32" in str(dtype) else 5e-15
+    return _LOCK_FLOAT32 if "float32" in str(dtype) else 5e-15
+
+
+# Five float32 ulps of π/2: lock data sits up to three away, and every ulp of band costs 2·eps in rotation error.
+_LOCK_FLOAT32 = 5 * 2.0**-23
 
 
 class Euler(Frozen):

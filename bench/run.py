@@ -21,7 +21,7 @@ import tempfile
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
-XYZW = ("xyzw", "xyzw-nofast")
+XYZW = ("xyzw", "xyzw-nofast", "xyzw-numpy")
 SLOW_PEERS = ("scipy", "pytransform3d", "pyrr")
 SCALAR_PEERS = ("scipy", "pyrr", "transforms3d", "pytransform3d", "spatialmath")
 
@@ -37,8 +37,9 @@ def peers_of(rs: list[dict]) -> list[dict]:
 def batch_table(res: dict, out: list[str]) -> None:
     rows = [r for r in res["batch"] if "median_s" in r and r.get("check", "").startswith(("ok", "ref"))]
     out += ["## Batch, N = {:,} float64".format(rows[0]["n"] if rows else 0), "",
-            "| op | floor ms | xyzw ms (× floor) | xyzw-nofast ms | fastest peer | peer ms (× floor) | xyzw / peer | nofast faster than scipy, pytransform3d, pyrr (the fastest of them, ms) |",
-            "|---|---:|---:|---:|---|---:|---:|:---:|"]  # fmt: skip
+            "| op | floor ms | xyzw ms (× floor) | xyzw-nofast ms | xyzw-numpy ms | fastest peer | peer ms (× floor) | xyzw / peer "
+            "| nofast faster than scipy, pytransform3d, pyrr (the fastest of them, ms) | numpy faster than them |",
+            "|---|---:|---:|---:|---:|---|---:|---:|:---:|:---:|"]  # fmt: skip
     ops = dict.fromkeys(r["op"] for r in rows)
     for op in ops:
         rs = [r for r in rows if r["op"] == op]
@@ -55,15 +56,20 @@ def batch_table(res: dict, out: list[str]) -> None:
             continue
         best = min(peers, key=lambda r: r["median_s"])
         slow = [r for r in peers if r["impl"].split("(")[0].split("-")[0] in SLOW_PEERS]
-        nofast = mine.get("xyzw-nofast")
-        beats = "yes" if nofast is not None and all(nofast < r["median_s"] for r in slow) else ("–" if not slow else "**no**")
+        nofast, numpy_only = mine.get("xyzw-nofast"), mine.get("xyzw-numpy")
+
+        def verdict(t: float | None) -> str:
+            return "yes" if t is not None and all(t < r["median_s"] for r in slow) else ("–" if not slow else "**no**")
+
+        beats, beats_numpy = verdict(nofast), verdict(numpy_only)
         if slow:  # the one to beat, so that a "no" says by how much
             quickest = min(slow, key=lambda r: r["median_s"])
             beats += f" ({quickest['impl']} {quickest['median_s'] * 1e3:.1f})"
         out.append(
             f"| {op} | {floor * 1e3:.2f} | {mine['xyzw'] * 1e3:.2f} ({mine['xyzw'] / floor:.1f}) | "
-            f"{(nofast or float('nan')) * 1e3:.2f} | {best['impl']} | {best['median_s'] * 1e3:.2f} ({best['median_s'] / floor:.1f}) | "
-            f"{mine['xyzw'] / best['median_s']:.2f} | {beats} |"
+            f"{(nofast or float('nan')) * 1e3:.2f} | {(numpy_only or float('nan')) * 1e3:.2f} | "
+            f"{best['impl']} | {best['median_s'] * 1e3:.2f} ({best['median_s'] / floor:.1f}) | "
+            f"{mine['xyzw'] / best['median_s']:.2f} | {beats} | {beats_numpy} |"
         )
 
 

@@ -1,8 +1,10 @@
 """xyzw's entries for bench/peers_bench.py: every batch and scalar operation through the public API.
 
 Conversion of the inputs into xyzw values happens in setup and is not timed,
-as for every peer. ``xyzw`` uses the fused loops (numba) when installed,
-``xyzw-nofast`` the NumPy component path.
+as for every peer. ``xyzw`` uses the fused loops compiled by numba (the
+``fast`` extra); ``xyzw-nofast`` what an installation without the extra runs
+where a C compiler is found (the same loops compiled as C); ``xyzw-numpy`` the
+NumPy component path (no extra, no compiler).
 """
 
 from __future__ import annotations
@@ -10,13 +12,19 @@ from __future__ import annotations
 import numpy as np
 
 import xyzw as xw
+from xyzw import _fused
 
 
 def _q(r):
     return np.asarray(r.wxyz)
 
 
-def _fast(enabled):
+MODES = {"xyzw": (True, "numba"), "xyzw-nofast": (True, "c"), "xyzw-numpy": (False, "")}
+
+
+def _mode(impl):
+    enabled, backend = MODES[impl]
+
     def wrap(make):
         def setup(d):
             out = make(d)
@@ -24,10 +32,12 @@ def _fast(enabled):
 
             def run():
                 xw.set_fused(enabled)
+                _fused._state["backend"] = backend  # XYZW_FUSED_BACKEND's setting, per implementation
                 try:
                     return fn()
                 finally:
                     xw.set_fused(True)
+                    _fused._state["backend"] = ""
 
             return (run, canon) if canon else run
 
@@ -89,11 +99,11 @@ def _scalar(s):
 
 
 def register_impls(pb):
-    for op, make in BATCH.items():
-        pb.register("batch", op, "xyzw")(_fast(True)(make))
-        pb.register("batch", op, "xyzw-nofast")(_fast(False)(make))
-    for name, fast in (("xyzw(assume_valid)", True), ("xyzw-nofast(assume_valid)", False)):
-        pb.register("batch", "mat3_to_quat", name)(_fast(fast)(lambda d: (lambda: xw.Rotation.from_matrix(d.R, assume_valid=True), _q)))
+    for impl in MODES:
+        for op, make in BATCH.items():
+            pb.register("batch", op, impl)(_mode(impl)(make))
+        unchecked = lambda d: (lambda: xw.Rotation.from_matrix(d.R, assume_valid=True), _q)  # noqa: E731
+        pb.register("batch", "mat3_to_quat", f"{impl}(assume_valid)")(_mode(impl)(unchecked))
     for op in pb.OPS["scalar"]:
 
         def setup(s, op=op):

@@ -238,11 +238,25 @@ def test_sympy_reproduces_the_course_formulas():
     assert math.isclose(float(vec.norm((3.0, 4.0, 0.0))), 5.0)
 
 
-@pytest.mark.parametrize("name", sorted(KERNELS))
-def test_fused_loops_agree_with_the_component_path(name):
-    pytest.importorskip("numba")
+def use_backend(monkeypatch, name):
+    """Run the fused loops on ``name`` ("numba" or "c", the C compiler's loops), or skip where it is missing."""
     from xyzw import _fused
 
+    monkeypatch.setitem(_fused._state, "backend", name)
+    if _fused.backend() != name:
+        pytest.skip(f"no {name} backend here")
+
+
+# the C loops call libm for these; NumPy has SIMD versions of its own (atan2 among them), which may round differently
+_LIBM_ONLY = ("sin(", "cos(", "tan(", "exp(", "log(", "pow(", "atan2(", "hypot(")
+
+
+@pytest.mark.parametrize("backend", ["numba", "c"])
+@pytest.mark.parametrize("name", sorted(KERNELS))
+def test_fused_loops_agree_with_the_component_path(name, backend, monkeypatch):
+    from xyzw import _fused
+
+    use_backend(monkeypatch, backend)
     kernel, specs = KERNELS[name]
     n = 25_000
     big = np.random.default_rng(5)
@@ -274,6 +288,11 @@ def test_fused_loops_agree_with_the_component_path(name):
     assert finite == bool(np.isfinite(fused).all())
     ref = flatten_n(wrapped(*[tuple(a[:, i] for i in range(a.shape[1])) for a in inputs]), n)
     np.testing.assert_allclose(fused.reshape(ref.shape), ref, rtol=1e-13, atol=1e-13)
+    k = len(inputs)
+    loop, _, _ = _fused.compiled(wrapped, tuple(a.shape[1] for a in inputs), (False,) * k, {}, (), (1,) * k)  # the loop that ran
+    if backend == "c" and not any(f in loop.c_source for f in _LIBM_ONLY):
+        # each operation rounds as in NumPy: no contraction into FMA, no fast-math
+        np.testing.assert_array_equal(fused.reshape(ref.shape), ref)
 
 
 def flatten_n(res, n):
@@ -282,9 +301,11 @@ def flatten_n(res, n):
     return np.broadcast_to(np.asarray(res, dtype=np.float64), (n,))
 
 
-def test_public_operations_agree_fused_and_unfused():
-    pytest.importorskip("numba")
+@pytest.mark.parametrize("backend", ["numba", "c"])
+def test_public_operations_agree_fused_and_unfused(backend, monkeypatch):
     from xyzw import _fused
+
+    use_backend(monkeypatch, backend)
 
     r = xw.Rotation.random(30_000, rng=3)
     v = np.random.default_rng(4).standard_normal((30_000, 3))
@@ -396,12 +417,14 @@ def _euler_zyx(q):
     ],
     ids=["normalize", "to_euler"],
 )
-def test_fused_loops_are_vectorised(kernel, reference):
+def test_fused_loops_are_vectorised(kernel, reference, monkeypatch):
     """The loops read and write with compile-time strides, which LLVM turns into SIMD code."""
     pytest.importorskip("numba")
     import platform
 
     from xyzw import _fused
+
+    use_backend(monkeypatch, "numba")
 
     if platform.machine().lower() not in ("x86_64", "amd64"):
         pytest.skip("the SIMD check reads x86-64 LLVM IR")

@@ -40,7 +40,7 @@ print(json.dumps({
 
 
 def _env(cache, **extra):
-    return {**os.environ, "XYZW_CACHE_DIR": str(cache), "XYZW_FUSED_MIN": "20000", **extra}
+    return {**os.environ, "XYZW_CACHE_DIR": str(cache), "XYZW_FUSED_MIN": "20000", "XYZW_FUSED_BACKEND": "numba", **extra}
 
 
 def _run(cache, *args, **env):

@@ -9,8 +9,14 @@ with numba's own on-disk cache. Large batches run the loop in one span per
 core. The kernel source stays the only statement of each formula; tests
 assert both paths agree.
 
+Without numba, the same loop is written as C and compiled by the system C
+compiler (Linux; :func:`xyzw._native.c_source`), so an installation without
+the ``fast`` extra still runs each kernel as one loop. ``XYZW_FUSED_BACKEND``
+picks one: ``numba`` or ``c`` (the default is numba when it is installed, else
+C when a compiler is found; with neither, the NumPy component path runs).
+
 NumPy batches of at least ``XYZW_FUSED_MIN`` elements (default 20,000) take
-this path when numba is installed. ``XYZW_FUSED=0`` (or
+this path when a backend is available. ``XYZW_FUSED=0`` (or
 ``xyzw.set_fused(False)``) turns it off; results do not depend on it.
 """
 
@@ -31,7 +37,11 @@ import numpy as np
 from . import _native
 from ._trace import Tracer, literal, trace
 
-_state = {"enabled": os.environ.get("XYZW_FUSED", "1") != "0", "min": int(os.environ.get("XYZW_FUSED_MIN", "20000"))}
+_state: dict[str, Any] = {
+    "enabled": os.environ.get("XYZW_FUSED", "1") != "0",
+    "min": int(os.environ.get("XYZW_FUSED_MIN", "20000")),
+    "backend": os.environ.get("XYZW_FUSED_BACKEND", ""),
+}
 _programs: dict[Any, Any] = {}
 _unfusable: set[Any] = set()
 _lock = threading.Lock()
@@ -43,17 +53,28 @@ def set_fused(enabled: bool) -> None:
     _state["enabled"] = bool(enabled)
 
 
-def available() -> bool:
-    """Whether numba is installed (found without importing it: a loop built before loads without numba)."""
+def backend() -> str | None:
+    """``"numba"``, ``"c"`` or None: what compiles the loops here (``XYZW_FUSED_BACKEND`` or the default:
+    numba when it is installed, found without importing it, else the C compiler on Linux)."""
     global _numba_installed
     if _numba_installed is None:
         _numba_installed = importlib.util.find_spec("numba") is not None
-    return _numba_installed
+    wanted = _state["backend"]
+    if wanted != "c" and _numba_installed:
+        return "numba"
+    if wanted != "numba" and _native.enabled() and _native.compiler() is not None:
+        return "c"
+    return None
+
+
+def available() -> bool:
+    """Whether a fused backend is available (numba, or a C compiler)."""
+    return backend() is not None
 
 
 def applies(size: int) -> bool:
     """Whether a NumPy batch of ``size`` numbers takes the fused loops (:func:`xyzw._value.call`'s test:
-    large enough, turned on, numba installed)."""
+    large enough, turned on, a backend available)."""
     return size >= _state["min"] and bool(_state["enabled"]) and available()
 
 
@@ -91,21 +112,22 @@ class Loop:
     """One kernel's loop over a flat batch: ``loop(*inputs, out)`` returns whether any output is non-finite.
 
     ``native`` tells whether it is this machine's shared library (:mod:`xyzw._native`, called through
-    ctypes, no numba import) or numba's compiled function.
+    ctypes, no numba import: numba's code, or the C compiler's) or numba's compiled function.
     """
 
-    __slots__ = ("call", "cfunc_source", "native", "njit_source")
+    __slots__ = ("c_source", "call", "cfunc_source", "native", "njit_source")
 
-    def __init__(self, call: Any, native: bool, njit_source: str, cfunc_source: str) -> None:
-        self.call, self.native, self.njit_source, self.cfunc_source = call, native, njit_source, cfunc_source
+    def __init__(self, call: Any, native: bool, sources: tuple[str, str, str]) -> None:
+        self.call, self.native = call, native
+        self.njit_source, self.cfunc_source, self.c_source = sources
 
     def __call__(self, *arrays: Any) -> bool:
         return bool(self.call(*arrays))
 
 
-def _codegen(prog: Any, in_names: list[list[str]], out: Any, strides: tuple[int, ...]) -> tuple[str, str, int, bool]:
-    """(numba ``njit`` module source, numba ``cfunc`` module source, output width, scalar output) of a
-    traced kernel: the same loop body, over arrays or over raw pointers."""
+def _codegen(prog: Any, in_names: list[list[str]], out: Any, strides: tuple[int, ...]) -> tuple[tuple[str, str, str], int, bool]:
+    """((numba ``njit`` module source, numba ``cfunc`` module source, C source), output width, scalar output)
+    of a traced kernel: the same loop body, over arrays or over raw pointers."""
     outs = out if isinstance(out, tuple) else (out,)
     refs = []
     for o in outs:
@@ -148,7 +170,8 @@ def _codegen(prog: Any, in_names: list[list[str]], out: Any, strides: tuple[int,
         f"def cloop({''.join(f'p{i}, ' for i in range(n_in))}pout, n):\n{views}    bad = False\n    for i in range(n):\n{inner}"
         "    return 1 if bad else 0\n"
     )
-    return njit_src, cfunc_src, width, not isinstance(out, tuple)
+    c_src = _native.c_source(prog.lines, prog.booleans, in_names, refs, traced_refs, strides)
+    return (njit_src, cfunc_src, c_src), width, not isinstance(out, tuple)
 
 
 def _pointers(fn: Any, widths: Sequence[int], strides: Sequence[int], width: int) -> Any:
@@ -216,18 +239,28 @@ def _spread(loop: Any, flat: list[Any], strides: Sequence[int], out: Any) -> boo
     return any(spread(out.shape[0], span, _threads()))
 
 
-def _loop(njit_src: str, cfunc_src: str, widths: Sequence[int], strides: Sequence[int], width: int) -> Loop:
-    """This machine's native library for the loop when there is one or it can be built, else numba's loop."""
+def _loop(sources: tuple[str, str, str], widths: Sequence[int], strides: Sequence[int], width: int) -> Loop:
+    """numba's loop (this machine's native library of it when there is one or it can be built), or the
+    C compiler's library of the loop (:func:`backend`)."""
+    njit_src, cfunc_src, c_src = sources
+    base, n_pointers = cache_dir(), len(widths) + 1
+    if backend() == "c":
+        name = f"xyzw_c_{hashlib.sha256(c_src.encode()).hexdigest()[:20]}"
+        folder = _native.c_folder(base)
+        fn = _native.load(base, name, n_pointers, folder)
+        if fn is None and not _native.failed_before(base, name, folder):
+            fn = _native.build_c(base, name, c_src, n_pointers)
+        if fn is None:
+            raise OSError(f"no C-compiled loop {name} (see {folder})")  # the component path runs instead
+        return Loop(_pointers(fn, widths, strides, width), True, sources)
     name = f"xyzw_fused_{hashlib.sha256(cfunc_src.encode()).hexdigest()[:20]}"
     if _native.enabled():
-        base = cache_dir()
-        n_pointers = len(widths) + 1
         fn = _native.load(base, name, n_pointers)
         if fn is None and not _native.failed_before(base, name):
             fn = _native.build(base, name, cfunc_src, n_pointers)
         if fn is not None:
-            return Loop(_pointers(fn, widths, strides, width), True, njit_src, cfunc_src)
-    return Loop(_module(njit_src).loop, False, njit_src, cfunc_src)
+            return Loop(_pointers(fn, widths, strides, width), True, sources)
+    return Loop(_module(njit_src).loop, False, sources)
 
 
 def compiled(
@@ -239,7 +272,7 @@ def compiled(
     strides: tuple[int, ...],
 ) -> tuple[Loop, int, bool]:
     """(the loop, output width, scalar output) for a kernel signature and stride pattern."""
-    key = (_key(kernel, widths, bare, static, dyn_names), strides)
+    key = (_key(kernel, widths, bare, static, dyn_names), strides, backend())
     hit = _programs.get(key)
     if hit is not None:
         return hit  # type: ignore[no-any-return]
@@ -250,8 +283,8 @@ def compiled(
             return kernel(*xs[:n_pos], **static, **dict(zip(dyn_names, xs[n_pos:], strict=True)))
 
         prog, names, out = trace(wrapped, widths, bare, {})
-        njit_src, cfunc_src, width, scalar_out = _codegen(prog, names, out, strides)
-        entry = (_loop(njit_src, cfunc_src, [len(c) for c in names], strides, width), width, scalar_out)
+        sources, width, scalar_out = _codegen(prog, names, out, strides)
+        entry = (_loop(sources, [len(c) for c in names], strides, width), width, scalar_out)
         _programs[key] = entry
         return entry
 
@@ -268,7 +301,7 @@ def run(kernel: Any, arrays: tuple[Any, ...], params: dict[str, Any], matrix: tu
         return None
     n, shape, dyn, static, widths, bare, strides = fb.n, fb.shape, fb.dyn, fb.static, fb.widths, fb.bare, fb.strides
     flat = [np.ascontiguousarray(x, dtype=np.float64) for x in fb.inputs]
-    sig = (_key(kernel, tuple(widths), tuple(bare), static, tuple(dyn)), tuple(strides))
+    sig = (_key(kernel, tuple(widths), tuple(bare), static, tuple(dyn)), tuple(strides), backend())
     if sig in _unfusable:
         return None
     try:

@@ -16,6 +16,12 @@ retried in every process). ``XYZW_FUSED_NATIVE=0`` turns this layer off.
 The library is specific to the CPU it was built on: its folder is named after
 a hash of the CPU's feature flags (and numba's CPU settings), so a cache
 folder shared between machines never hands one machine another's code.
+
+Without numba, the same traced loop is written as C (:func:`c_source`) and
+compiled by the C compiler itself (:func:`build_c`): the loops of the fused
+backend for an installation without the ``fast`` extra. The C is compiled
+without floating-point contraction or fast-math, so each operation rounds as
+it does in NumPy; ``atan2``, ``hypot`` and the other functions are libm's.
 """
 
 from __future__ import annotations
@@ -83,6 +89,102 @@ def _folder(base: Path) -> Path | None:
     return None if t is None else base / "native" / t
 
 
+_compilers: dict[str, str | None] = {}
+
+
+def compiler() -> str | None:
+    """The C compiler's path (``$CC``, else ``cc``), or None (looked up once per name: it is asked per call)."""
+    cc = os.environ.get("CC") or "cc"
+    if cc not in _compilers:
+        _compilers[cc] = shutil.which(cc)
+    return _compilers[cc]
+
+
+_c_tag: dict[str | None, str] = {}
+# IEEE rounding of every operation as written (no contraction into FMA, no fast-math), errno never set so that
+# sqrt stays an instruction; code for this CPU (the folder is named after it)
+C_FLAGS = ("-O3", "-march=native", "-ffp-contract=off", "-fno-math-errno", "-fPIC", "-shared")
+
+
+def c_folder(base: Path) -> Path | None:
+    """The folder of this machine's C-compiled loops: named after the CPU, the compiler and its flags."""
+    cc = compiler()
+    if cc is None:
+        return None
+    if cc not in _c_tag:
+        real = os.path.realpath(cc)
+        seed = repr((platform.machine(), _cpu_flags(), real, os.stat(real).st_mtime_ns, C_FLAGS))
+        _c_tag[cc] = hashlib.sha256(seed.encode()).hexdigest()[:16]
+    return base / "c" / _c_tag[cc]
+
+
+_C_NAMES = {"math.nan": "NAN", "math.inf": "INFINITY", "math.": "", "True": "1", "False": "0"}
+
+
+def _c_expr(expr: str) -> str:
+    """One traced right-hand side (:mod:`xyzw._trace`: names, literals, operators, selects, math calls) as C."""
+    if expr.startswith("(") and " if " in expr:  # "(a if c else b)": operands are names or literals
+        a, rest = expr[1:-1].split(" if ", 1)
+        c, b = rest.split(" else ", 1)
+        expr = f"({c} ? {a} : {b})"
+    elif expr.startswith(("max(", "min(")):  # Python's max(a, b) is b if b > a else a (NaN and -0.0 included)
+        a, b = expr[4:-1].split(", ")
+        expr = f"({b} {'>' if expr[1] == 'a' else '<'} {a} ? {b} : {a})"
+    elif expr.startswith("not "):
+        expr = f"!{expr[4:]}"
+    elif " ** " in expr:
+        a, b = expr.split(" ** ")
+        expr = f"pow({a}, {b})"
+    for py, c in _C_NAMES.items():
+        expr = expr.replace(py, c)
+    return expr
+
+
+# elements per tile of the C loops: their inputs and outputs, one array per component, stay in L1
+C_TILE = 64
+
+
+def c_source(
+    lines: list[str], booleans: list[bool], in_names: list[list[str]], refs: list[str], finite_refs: list[str], strides: tuple[int, ...]
+) -> str:
+    """A traced kernel as a C function ``SYMBOL(inputs..., out, n)`` over flat float64 arrays (the inputs at
+    compile-time strides, like the numba loops) that returns whether any of ``finite_refs`` is non-finite.
+
+    The loop runs a tile of :data:`C_TILE` elements at a time: the interleaved inputs are copied into one
+    array per component, the kernel runs over those, and its outputs are interleaved back. gcc vectorises
+    the middle loop; over the interleaved arrays themselves (9 outputs a row, say) it vectorised nothing.
+    """
+    width, tile = len(refs), "k"
+    gather = [
+        f"c{i}_{j}[k] = p{i}[{len(comps)} * (i0 + k) + {j}];" for i, comps in enumerate(in_names) if strides[i] for j in range(len(comps))
+    ]
+    body = [
+        f"const double {c} = {f'c{i}_{j}[{tile}]' if strides[i] else f'p{i}[{j}]'};"
+        for i, comps in enumerate(in_names)
+        for j, c in enumerate(comps)
+    ]
+    for line, boolean in zip(lines, booleans, strict=True):
+        name, expr = line.split(" = ", 1)
+        body.append(f"const {'int' if boolean else 'double'} {name} = {_c_expr(expr)};")
+    body += [f"o{j}[k] = {_c_expr(r)};" for j, r in enumerate(refs)]
+    if finite_refs:  # r - r is NaN exactly when r is inf or NaN (the numba loops' test)
+        body += [f"const double nf = {' + '.join(f'({r} - {r})' for r in finite_refs)};", "bad |= nf != nf;"]
+    scatter = [f"out[{width} * (i0 + k) + {j}] = o{j}[k];" for j in range(width)]
+    arrays = [f"c{i}_{j}" for i, comps in enumerate(in_names) if strides[i] for j in range(len(comps))] + [f"o{j}" for j in range(width)]
+    params = "".join(f"const double *restrict p{i}, " for i in range(len(in_names)))
+
+    def loop(stmts: list[str]) -> str:
+        return "        for (int64_t k = 0; k < m; k++) {\n" + "".join(f"            {x}\n" for x in stmts) + "        }\n"
+
+    return (
+        "#include <math.h>\n#include <stdint.h>\n\n"
+        f"int32_t {SYMBOL}({params}double *restrict out, int64_t n) {{\n"
+        f"    int64_t bad = 0;\n    double {', '.join(f'{a}[{C_TILE}]' for a in arrays)};\n"
+        f"    for (int64_t i0 = 0; i0 < n; i0 += {C_TILE}) {{\n        const int64_t m = n - i0 < {C_TILE} ? n - i0 : {C_TILE};\n"
+        f"{loop(gather) if gather else ''}{loop(body)}{loop(scatter)}    }}\n    return bad != 0;\n}}\n"
+    )
+
+
 def _bind(path: Path, n_pointers: int) -> Any:
     lib = ctypes.CDLL(str(path))
     fn = getattr(lib, SYMBOL)
@@ -92,9 +194,10 @@ def _bind(path: Path, n_pointers: int) -> Any:
     return fn
 
 
-def load(base: Path, name: str, n_pointers: int) -> Any:
-    """The library's function for ``name`` if it was built on this machine, else None (no numba import)."""
-    folder = _folder(base)
+def load(base: Path, name: str, n_pointers: int, folder: Path | None = None) -> Any:
+    """The library's function for ``name`` if it was built on this machine, else None (no numba import).
+    ``folder`` defaults to the numba libraries' folder (:func:`c_folder` holds the C-compiled ones)."""
+    folder = _folder(base) if folder is None else folder
     if folder is None:
         return None
     path = folder / f"{name}.so"
@@ -106,8 +209,8 @@ def load(base: Path, name: str, n_pointers: int) -> Any:
         return None
 
 
-def failed_before(base: Path, name: str) -> bool:
-    folder = _folder(base)
+def failed_before(base: Path, name: str, folder: Path | None = None) -> bool:
+    folder = _folder(base) if folder is None else folder
     return folder is None or name in _failed or (folder / f"{name}.failed").exists()
 
 
@@ -130,24 +233,40 @@ def build(base: Path, name: str, source: str, n_pointers: int) -> Any:
     """Compile ``source`` (a module defining the cfunc ``cloop``) into this machine's library for ``name``
     and return its function, or None when that fails (the reason is kept in ``name.failed``)."""
     folder = _folder(base)
-    compiler = shutil.which(os.environ.get("CC") or "cc")
-    if folder is None or compiler is None:
+
+    def files(folder: Path) -> tuple[dict[str, bytes], list[str]]:
+        namespace: dict[str, Any] = {}
+        exec(compile(source, str(folder / f"{name}.py"), "exec"), namespace)
+        return {"loop.o": _emit_object(namespace["cloop"]), "helpers.c": _HELPERS_C.encode()}, ["-shared", "-fPIC", "-O2"]
+
+    return _link(folder, name, n_pointers, files)
+
+
+def build_c(base: Path, name: str, source: str, n_pointers: int) -> Any:
+    """Compile the C ``source`` (:func:`c_source`) into this machine's library for ``name`` and return its
+    function, or None when that fails (the reason is kept in ``name.failed``)."""
+    return _link(c_folder(base), name, n_pointers, lambda folder: ({"loop.c": source.encode()}, list(C_FLAGS)))
+
+
+def _link(folder: Path | None, name: str, n_pointers: int, files: Any) -> Any:
+    """``cc`` over the files that ``files(folder)`` makes (name -> bytes) with its flags into ``folder/name.so``,
+    published only once it loads; None (and ``name.failed``) when anything fails."""
+    cc = compiler()
+    if folder is None or cc is None:
         return None
     try:
         folder.mkdir(parents=True, exist_ok=True)
-        namespace: dict[str, Any] = {}
-        exec(compile(source, str(folder / f"{name}.py"), "exec"), namespace)
-        obj = _emit_object(namespace["cloop"])
+        contents, flags = files(folder)
         from .io import atomic_output
 
         with tempfile.TemporaryDirectory(dir=folder) as tmp, atomic_output(folder / f"{name}.so") as so:
-            o, c = Path(tmp, "loop.o"), Path(tmp, "helpers.c")
-            o.write_bytes(obj)
-            c.write_text(_HELPERS_C)
-            done = subprocess.run([compiler, "-shared", "-fPIC", "-O2", "-o", str(so), str(o), str(c), "-lm"],
-                                  capture_output=True, text=True, timeout=120)  # fmt: skip
+            paths = []
+            for fname, data in contents.items():
+                paths.append(Path(tmp, fname))
+                paths[-1].write_bytes(data)
+            done = subprocess.run([cc, *flags, "-o", str(so), *map(str, paths), "-lm"], capture_output=True, text=True, timeout=120)
             if done.returncode != 0:
-                raise OSError(f"{compiler} failed: {done.stderr.strip()[:2000]}")
+                raise OSError(f"{cc} failed: {done.stderr.strip()[:2000]}")
             fn = _bind(so, n_pointers)  # loads before it is published
         return fn
     except Exception as exc:  # no usable compiler, an unwritable cache, a numba that emits other helpers

@@ -20,12 +20,14 @@ class Program:
 
     def __init__(self) -> None:
         self.lines: list[str] = []
+        self.booleans: list[bool] = []  # per line: whether it assigns a boolean (the C loops declare its type)
         self.count = 0
 
     def emit(self, expr: str, boolean: bool = False) -> Tracer:
         name = f"t{self.count}"
         self.count += 1
         self.lines.append(f"{name} = {expr}")
+        self.booleans.append(boolean)
         return Tracer(self, name, boolean)
 
 
@@ -144,7 +146,8 @@ def _call(fn: str):  # type: ignore[no-untyped-def]
 def _where(cond: Any, a: Any, b: Any) -> Any:
     if not isinstance(cond, Tracer):
         return a if cond else b
-    return cond.prog.emit(f"({_ref(a)} if {cond.name} else {_ref(b)})")
+    boolean = all(isinstance(x, bool) or (isinstance(x, Tracer) and x.boolean) for x in (a, b))
+    return cond.prog.emit(f"({_ref(a)} if {cond.name} else {_ref(b)})", boolean)
 
 
 def _max(a: Any, b: Any) -> Tracer:

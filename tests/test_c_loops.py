@@ -1,0 +1,142 @@
+"""The fused loops without numba: each traced kernel written as C and compiled by the system C compiler."""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import platform
+import shutil
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from xyzw import _fused, _native
+from xyzw._kernels import num, quat
+
+if not sys.platform.startswith("linux"):
+    pytest.skip("the C loops are built on Linux only", allow_module_level=True)
+needs_cc = pytest.mark.skipif(shutil.which(os.environ.get("CC") or "cc") is None, reason="no C compiler")
+
+_SCRIPT = """
+import json, sys
+import numpy as np
+import xyzw as xw
+from xyzw import _fused
+r = xw.Rotation.from_quat_wxyz([0.9, 0.1, 0.2, 0.3])
+v = np.random.default_rng(0).standard_normal((30_000, 3))
+v[7] = np.nan if len(sys.argv) > 1 else v[7]
+try:
+    got = r.apply(v)
+    error = None
+except xw.NonFiniteError as exc:
+    got, error = None, str(exc)
+xw.set_fused(False)
+want = r.apply(np.nan_to_num(v))
+print(json.dumps({
+    "backend": _fused.backend(),
+    "numba": "numba" in sys.modules,
+    "native": [loop.native for loop, _, _ in _fused._programs.values()],
+    "equal": bool(got is not None and np.allclose(got, want, rtol=1e-13, atol=1e-13)),  # BLAS rounds otherwise
+    "error": error,
+}))
+"""
+
+
+def _run(cache, *args, **extra):
+    env = {**os.environ, "XYZW_CACHE_DIR": str(cache), "XYZW_FUSED_MIN": "20000", "XYZW_FUSED_BACKEND": "c", **extra}
+    done = subprocess.run([sys.executable, "-c", _SCRIPT, *args], capture_output=True, text=True, timeout=300, env=env)
+    assert done.returncode == 0, done.stderr
+    return json.loads(done.stdout)
+
+
+@needs_cc
+def test_a_c_loop_is_built_once_and_loaded_later_without_numba(tmp_path):
+    first = _run(tmp_path)
+    assert first["backend"] == "c" and first["native"] == [True] and not first["numba"]
+    assert first["equal"]
+    (library,) = (tmp_path / "fused" / "c").glob("*/*.so")
+    stamp = library.stat().st_mtime_ns
+    later = _run(tmp_path)
+    assert later["equal"] and later["native"] == [True] and library.stat().st_mtime_ns == stamp
+    bad = _run(tmp_path, "nan")  # the loop's non-finite flag reaches the check that names the index
+    assert "7" in bad["error"]
+
+
+@pytest.mark.skipif(shutil.which("false") is None, reason="needs a compiler that fails")
+def test_a_failed_c_build_falls_back_to_numpy_and_is_not_retried(tmp_path):
+    first = _run(tmp_path, CC="false")
+    assert first["equal"] and first["native"] == []  # the component path ran
+    (marker,) = (tmp_path / "fused" / "c").glob("*/*.failed")
+    assert "false failed" in marker.read_text()
+    stamp = marker.stat().st_mtime_ns
+    again = _run(tmp_path, CC="false")
+    assert again["equal"] and marker.stat().st_mtime_ns == stamp
+
+
+def test_the_backend_is_numba_then_the_c_compiler_then_none(monkeypatch):
+    monkeypatch.setattr(_native, "_compilers", {})
+    monkeypatch.setitem(_fused._state, "backend", "")
+    monkeypatch.setattr(_fused, "_numba_installed", True)
+    assert _fused.backend() == "numba"
+    monkeypatch.setitem(_fused._state, "backend", "c")
+    monkeypatch.setenv("CC", "xyzw-no-such-compiler")
+    assert _fused.backend() is None and not _fused.available()
+    monkeypatch.setenv("CC", sys.executable)  # any program found on disk counts as a compiler here
+    assert _fused.backend() == "c"
+    monkeypatch.setitem(_fused._state, "backend", "")
+    monkeypatch.setattr(_fused, "_numba_installed", False)
+    assert _fused.backend() == "c"  # no fast extra: the C compiler
+    monkeypatch.setitem(_fused._state, "backend", "numba")
+    assert _fused.backend() is None  # asked for numba, which is missing
+
+
+def test_c_libraries_are_kept_per_cpu_and_compiler(monkeypatch, tmp_path):
+    monkeypatch.setattr(_native, "_compilers", {})
+    monkeypatch.setattr(_native, "_c_tag", {})
+    monkeypatch.setenv("CC", sys.executable)
+    here = _native.c_folder(tmp_path)
+    monkeypatch.setattr(_native, "_c_tag", {})
+    monkeypatch.setattr(_native, "_cpu_flags", lambda: ["fpu sse2 a-different-cpu"])
+    assert _native.c_folder(tmp_path) != here
+    monkeypatch.setattr(_native, "_c_tag", {})
+    monkeypatch.setenv("CC", shutil.which("sh") or "/bin/sh")
+    assert _native.c_folder(tmp_path) not in (here, None)
+    assert here is not None and here.parent == tmp_path / "c"
+
+
+def _selects(a, b):
+    return (num.maximum(a, b), num.minimum(a, b), num.where(a < b, a, b), -a, num.abs(b), num.copysign(1.0, a))
+
+
+@needs_cc
+def test_c_selects_keep_python_semantics_for_nan_and_signed_zeros(monkeypatch):
+    """max/min/where/abs/copysign of NaN, ±0 and ±inf in C as in the numba loops and on Python floats."""
+    monkeypatch.setitem(_fused._state, "backend", "c")
+    special = [math.nan, -math.nan, 0.0, -0.0, 1.0, -1.0, math.inf, -math.inf, 5e-324]
+    pairs = [(x, y) for x in special for y in special]
+    loop, width, _ = _fused.compiled(_selects, (1, 1), (True, True), {}, (), (1, 1))
+    assert loop.native
+    out = np.empty((len(pairs), width))
+    assert loop(np.array([[x] for x, _ in pairs]), np.array([[y] for _, y in pairs]), out) is True  # NaN in: the flag
+    want = np.array([_selects(x, y) for x, y in pairs])
+    np.testing.assert_array_equal(np.signbit(out), np.signbit(want))  # the sign of every zero (and NaN)
+    np.testing.assert_array_equal(out, want)
+
+
+@needs_cc
+@pytest.mark.skipif(platform.machine().lower() not in ("x86_64", "amd64"), reason="reads x86-64 assembly")
+def test_c_loops_are_vectorised(tmp_path):
+    """The tiles let the compiler vectorise the kernel: packed double multiplies in the loop's assembly."""
+    loop, _, _ = _fused.compiled(quat.to_matrix, (4,), (False,), {}, (), (1,))
+    src = tmp_path / "loop.c"
+    src.write_text(loop.c_source)
+    flags = [f for f in _native.C_FLAGS if f != "-shared"]
+    done = subprocess.run(
+        [_native.compiler() or "cc", *flags, "-S", "-o", str(tmp_path / "loop.s"), str(src)], capture_output=True, text=True
+    )
+    assert done.returncode == 0, done.stderr
+    asm = (tmp_path / "loop.s").read_text()
+    assert "mulpd" in asm  # mulpd/vmulpd: two to eight doubles per instruction

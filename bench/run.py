@@ -34,6 +34,11 @@ def peers_of(rs: list[dict]) -> list[dict]:
     return [r for r in rs if _is_peer(r["impl"])]
 
 
+def verdict(t: float | None, slow: list[dict]) -> str:
+    """Whether ``t`` beats every one of the slow peers (scipy, pytransform3d, pyrr) timed on the op."""
+    return "yes" if t is not None and all(t < r["median_s"] for r in slow) else ("–" if not slow else "**no**")
+
+
 def batch_table(res: dict, out: list[str]) -> None:
     rows = [r for r in res["batch"] if "median_s" in r and r.get("check", "").startswith(("ok", "ref"))]
     out += ["## Batch, N = {:,} float64".format(rows[0]["n"] if rows else 0), "",
@@ -58,10 +63,7 @@ def batch_table(res: dict, out: list[str]) -> None:
         slow = [r for r in peers if r["impl"].split("(")[0].split("-")[0] in SLOW_PEERS]
         nofast, numpy_only = mine.get("xyzw-nofast"), mine.get("xyzw-numpy")
 
-        def verdict(t: float | None) -> str:
-            return "yes" if t is not None and all(t < r["median_s"] for r in slow) else ("–" if not slow else "**no**")
-
-        beats, beats_numpy = verdict(nofast), verdict(numpy_only)
+        beats, beats_numpy = verdict(nofast, slow), verdict(numpy_only, slow)
         if slow:  # the one to beat, so that a "no" says by how much
             quickest = min(slow, key=lambda r: r["median_s"])
             beats += f" ({quickest['impl']} {quickest['median_s'] * 1e3:.1f})"

@@ -91,6 +91,9 @@ def test_the_backend_is_numba_then_the_c_compiler_then_none(monkeypatch):
     assert _fused.backend() == "c"  # no fast extra: the C compiler
     monkeypatch.setitem(_fused._state, "backend", "numba")
     assert _fused.backend() is None  # asked for numba, which is missing
+    monkeypatch.setitem(_fused._state, "backend", "gcc")
+    with pytest.raises(ValueError, match="XYZW_FUSED_BACKEND must be 'numba', 'c' or unset, got 'gcc'"):
+        _fused.backend()
 
 
 def test_c_libraries_are_kept_per_cpu_and_compiler(monkeypatch, tmp_path):

@@ -49,7 +49,7 @@ _numba_installed: bool | None = None
 
 
 def set_fused(enabled: bool) -> None:
-    """Use (or stop using) the fused numba loops for large NumPy batches."""
+    """Use (or stop using) the fused loops (numba's, or the C compiler's without numba) for large NumPy batches."""
     _state["enabled"] = bool(enabled)
 
 
@@ -60,6 +60,8 @@ def backend() -> str | None:
     if _numba_installed is None:
         _numba_installed = importlib.util.find_spec("numba") is not None
     wanted = _state["backend"]
+    if wanted not in ("", "numba", "c"):
+        raise ValueError(f"XYZW_FUSED_BACKEND must be 'numba', 'c' or unset, got {wanted!r}")
     if wanted != "c" and _numba_installed:
         return "numba"
     if wanted != "numba" and _native.enabled() and _native.compiler() is not None:

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import json
 import math
 import os
 import platform
@@ -16,40 +15,15 @@ import pytest
 from xyzw import _fused, _native
 from xyzw._kernels import num, quat
 
+from . import fused_script
+
 if not sys.platform.startswith("linux"):
     pytest.skip("the C loops are built on Linux only", allow_module_level=True)
 needs_cc = pytest.mark.skipif(shutil.which(os.environ.get("CC") or "cc") is None, reason="no C compiler")
 
-_SCRIPT = """
-import json, sys
-import numpy as np
-import xyzw as xw
-from xyzw import _fused
-r = xw.Rotation.from_quat_wxyz([0.9, 0.1, 0.2, 0.3])
-v = np.random.default_rng(0).standard_normal((30_000, 3))
-v[7] = np.nan if len(sys.argv) > 1 else v[7]
-try:
-    got = r.apply(v)
-    error = None
-except xw.NonFiniteError as exc:
-    got, error = None, str(exc)
-xw.set_fused(False)
-want = r.apply(np.nan_to_num(v))
-print(json.dumps({
-    "backend": _fused.backend(),
-    "numba": "numba" in sys.modules,
-    "native": [loop.native for loop, _, _ in _fused._programs.values()],
-    "equal": bool(got is not None and np.allclose(got, want, rtol=1e-13, atol=1e-13)),  # BLAS rounds otherwise
-    "error": error,
-}))
-"""
 
-
-def _run(cache, *args, **extra):
-    env = {**os.environ, "XYZW_CACHE_DIR": str(cache), "XYZW_FUSED_MIN": "20000", "XYZW_FUSED_BACKEND": "c", **extra}
-    done = subprocess.run([sys.executable, "-c", _SCRIPT, *args], capture_output=True, text=True, timeout=300, env=env)
-    assert done.returncode == 0, done.stderr
-    return json.loads(done.stdout)
+def _run(cache, *args, **env):
+    return fused_script.run(cache, "c", *args, **env)
 
 
 @needs_cc

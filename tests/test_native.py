@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import json
-import os
 import shutil
 import subprocess
 import sys
@@ -11,42 +10,15 @@ import sys
 import numpy as np
 import pytest
 
+from . import fused_script
+
 pytest.importorskip("numba")
 if not sys.platform.startswith("linux"):
     pytest.skip("the native libraries are built on Linux only", allow_module_level=True)
 
-_SCRIPT = """
-import json, sys
-import numpy as np
-import xyzw as xw
-from xyzw import _fused
-r = xw.Rotation.from_quat_wxyz([0.9, 0.1, 0.2, 0.3])
-v = np.random.default_rng(0).standard_normal((30_000, 3))
-v[7] = np.nan if len(sys.argv) > 1 else v[7]
-try:
-    got = r.apply(v)
-    error = None
-except xw.NonFiniteError as exc:
-    got, error = None, str(exc)
-xw.set_fused(False)
-want = r.apply(np.nan_to_num(v))
-print(json.dumps({
-    "numba": "numba" in sys.modules,
-    "native": [loop.native for loop, _, _ in _fused._programs.values()],
-    "equal": bool(got is not None and np.allclose(got, want, rtol=1e-13, atol=1e-13)),
-    "error": error,
-}))
-"""
-
-
-def _env(cache, **extra):
-    return {**os.environ, "XYZW_CACHE_DIR": str(cache), "XYZW_FUSED_MIN": "20000", "XYZW_FUSED_BACKEND": "numba", **extra}
-
 
 def _run(cache, *args, **env):
-    done = subprocess.run([sys.executable, "-c", _SCRIPT, *args], capture_output=True, text=True, timeout=300, env=_env(cache, **env))
-    assert done.returncode == 0, done.stderr
-    return json.loads(done.stdout)
+    return fused_script.run(cache, "numba", *args, **env)
 
 
 @pytest.mark.skipif(shutil.which("cc") is None, reason="no C compiler to link the libraries")
@@ -127,7 +99,13 @@ def test_a_native_loop_refuses_arrays_it_would_read_out_of_bounds():
 @pytest.mark.skipif(shutil.which("cc") is None, reason="no C compiler to link the libraries")
 def test_processes_building_the_same_library_at_once_both_succeed(tmp_path):
     procs = [
-        subprocess.Popen([sys.executable, "-c", _SCRIPT], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=_env(tmp_path))
+        subprocess.Popen(
+            [sys.executable, "-c", fused_script.SCRIPT],
+            stdout=subprocess.PIPE,
+            stderr=subprocess.PIPE,
+            text=True,
+            env=fused_script.env(tmp_path, "numba"),
+        )
         for _ in range(2)
     ]
     results = [p.communicate(timeout=300) for p in procs]

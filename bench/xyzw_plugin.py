@@ -31,13 +31,14 @@ def _mode(impl):
             fn, canon = out if isinstance(out, tuple) else (out, None)
 
             def run():
+                before = _fused._state["backend"]
                 xw.set_fused(enabled)
                 _fused._state["backend"] = backend  # XYZW_FUSED_BACKEND's setting, per implementation
                 try:
                     return fn()
                 finally:
                     xw.set_fused(True)
-                    _fused._state["backend"] = ""
+                    _fused._state["backend"] = before
 
             return (run, canon) if canon else run
 

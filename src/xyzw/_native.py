@@ -100,7 +100,7 @@ def compiler() -> str | None:
     return _compilers[cc]
 
 
-_c_tag: dict[str | None, str] = {}
+_c_tag: dict[str, str] = {}
 # IEEE rounding of every operation as written (no contraction into FMA, no fast-math), errno never set so that
 # sqrt stays an instruction; code for this CPU (the folder is named after it)
 C_FLAGS = ("-O3", "-march=native", "-ffp-contract=off", "-fno-math-errno", "-fPIC", "-shared")
@@ -154,12 +154,12 @@ def c_source(
     array per component, the kernel runs over those, and its outputs are interleaved back. gcc vectorises
     the middle loop; over the interleaved arrays themselves (9 outputs a row, say) it vectorised nothing.
     """
-    width, tile = len(refs), "k"
+    width = len(refs)
     gather = [
         f"c{i}_{j}[k] = p{i}[{len(comps)} * (i0 + k) + {j}];" for i, comps in enumerate(in_names) if strides[i] for j in range(len(comps))
     ]
     body = [
-        f"const double {c} = {f'c{i}_{j}[{tile}]' if strides[i] else f'p{i}[{j}]'};"
+        f"const double {c} = {f'c{i}_{j}[k]' if strides[i] else f'p{i}[{j}]'};"
         for i, comps in enumerate(in_names)
         for j, c in enumerate(comps)
     ]

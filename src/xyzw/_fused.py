@@ -248,20 +248,14 @@ def _loop(sources: tuple[str, str, str], widths: Sequence[int], strides: Sequenc
     base, n_pointers = cache_dir(), len(widths) + 1
     if backend() == "c":
         name = f"xyzw_c_{hashlib.sha256(c_src.encode()).hexdigest()[:20]}"
-        folder = _native.c_folder(base)
-        fn = _native.load(base, name, n_pointers, folder)
-        if fn is None and not _native.failed_before(base, name, folder):
-            fn = _native.build_c(base, name, c_src, n_pointers)
+        fn = _native.library(base, name, c_src, n_pointers, c=True)
         if fn is None:
-            raise OSError(f"no C-compiled loop {name} (see {folder})")  # the component path runs instead
+            raise OSError(f"no C-compiled loop {name} (see {_native.c_folder(base)})")  # the component path runs instead
         return Loop(_pointers(fn, widths, strides, width), True, sources)
     name = f"xyzw_fused_{hashlib.sha256(cfunc_src.encode()).hexdigest()[:20]}"
-    if _native.enabled():
-        fn = _native.load(base, name, n_pointers)
-        if fn is None and not _native.failed_before(base, name):
-            fn = _native.build(base, name, cfunc_src, n_pointers)
-        if fn is not None:
-            return Loop(_pointers(fn, widths, strides, width), True, sources)
+    fn = _native.library(base, name, cfunc_src, n_pointers, c=False) if _native.enabled() else None
+    if fn is not None:
+        return Loop(_pointers(fn, widths, strides, width), True, sources)
     return Loop(_module(njit_src).loop, False, sources)
 
 

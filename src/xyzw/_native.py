@@ -18,7 +18,7 @@ a hash of the CPU's feature flags (and numba's CPU settings), so a cache
 folder shared between machines never hands one machine another's code.
 
 Without numba, the same traced loop is written as C (:func:`c_source`) and
-compiled by the C compiler itself (:func:`build_c`): the loops of the fused
+compiled by the C compiler itself (:func:`library` with ``c=True``): the loops of the fused
 backend for an installation without the ``fast`` extra. The C is compiled
 without floating-point contraction or fast-math, so each operation rounds as
 it does in NumPy; ``atan2``, ``hypot`` and the other functions are libm's.
@@ -194,24 +194,22 @@ def _bind(path: Path, n_pointers: int) -> Any:
     return fn
 
 
-def load(base: Path, name: str, n_pointers: int, folder: Path | None = None) -> Any:
-    """The library's function for ``name`` if it was built on this machine, else None (no numba import).
-    ``folder`` defaults to the numba libraries' folder (:func:`c_folder` holds the C-compiled ones)."""
-    folder = _folder(base) if folder is None else folder
+def library(base: Path, name: str, source: str, n_pointers: int, *, c: bool) -> Any:
+    """This machine's library for ``name`` and its function: loaded when it was built before (no numba
+    import), else built from ``source`` (a numba module defining the cfunc ``cloop``, or with ``c`` the C
+    of :func:`c_source`) unless a build failed before; None when there is none."""
+    folder = c_folder(base) if c else _folder(base)
     if folder is None:
         return None
     path = folder / f"{name}.so"
-    if not path.exists():
+    if path.exists():
+        try:
+            return _bind(path, n_pointers)
+        except (OSError, AttributeError):
+            pass  # a damaged library: built again below
+    if name in _failed or (folder / f"{name}.failed").exists():
         return None
-    try:
-        return _bind(path, n_pointers)
-    except (OSError, AttributeError):
-        return None
-
-
-def failed_before(base: Path, name: str, folder: Path | None = None) -> bool:
-    folder = _folder(base) if folder is None else folder
-    return folder is None or name in _failed or (folder / f"{name}.failed").exists()
+    return _link(folder, name, n_pointers, _c_files(source) if c else _numba_files(name, source))
 
 
 def _emit_object(cfunc: Any) -> bytes:
@@ -229,30 +227,27 @@ def _emit_object(cfunc: Any) -> bytes:
     return bytes(machine.emit_object(module))
 
 
-def build(base: Path, name: str, source: str, n_pointers: int) -> Any:
-    """Compile ``source`` (a module defining the cfunc ``cloop``) into this machine's library for ``name``
-    and return its function, or None when that fails (the reason is kept in ``name.failed``)."""
-    folder = _folder(base)
+def _numba_files(name: str, source: str) -> Any:
+    """What the linker gets for a numba loop: the cfunc's object file and the helpers it references."""
 
     def files(folder: Path) -> tuple[dict[str, bytes], list[str]]:
         namespace: dict[str, Any] = {}
         exec(compile(source, str(folder / f"{name}.py"), "exec"), namespace)
         return {"loop.o": _emit_object(namespace["cloop"]), "helpers.c": _HELPERS_C.encode()}, ["-shared", "-fPIC", "-O2"]
 
-    return _link(folder, name, n_pointers, files)
+    return files
 
 
-def build_c(base: Path, name: str, source: str, n_pointers: int) -> Any:
-    """Compile the C ``source`` (:func:`c_source`) into this machine's library for ``name`` and return its
-    function, or None when that fails (the reason is kept in ``name.failed``)."""
-    return _link(c_folder(base), name, n_pointers, lambda folder: ({"loop.c": source.encode()}, list(C_FLAGS)))
+def _c_files(source: str) -> Any:
+    """What the compiler gets for a C loop: its source, with :data:`C_FLAGS`."""
+    return lambda folder: ({"loop.c": source.encode()}, list(C_FLAGS))
 
 
-def _link(folder: Path | None, name: str, n_pointers: int, files: Any) -> Any:
+def _link(folder: Path, name: str, n_pointers: int, files: Any) -> Any:
     """``cc`` over the files that ``files(folder)`` makes (name -> bytes) with its flags into ``folder/name.so``,
     published only once it loads; None (and ``name.failed``) when anything fails."""
     cc = compiler()
-    if folder is None or cc is None:
+    if cc is None:
         return None
     try:
         folder.mkdir(parents=True, exist_ok=True)

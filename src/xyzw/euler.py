@@ -57,6 +57,10 @@ def parse_frame(frame: Any) -> str:
     return str(frame)
 
 
+# Five float32 ulps of π/2: lock data sits up to three away, and every ulp of band costs 2·eps in rotation error.
+_LOCK_FLOAT32 = 5 * 2.0**-23
+
+
 def lock_tolerance(dtype: Any) -> float:
     """How close the middle angle must be to its singular value to count as gimbal lock.
 
@@ -67,10 +71,6 @@ def lock_tolerance(dtype: Any) -> float:
     in rotation error: 1e-14 rad in float64, 1.2e-6 in float32.
     """
     return _LOCK_FLOAT32 if "float32" in str(dtype) else 5e-15
-
-
-# Five float32 ulps of π/2: lock data sits up to three away, and every ulp of band costs 2·eps in rotation error.
-_LOCK_FLOAT32 = 5 * 2.0**-23
 
 
 class Euler(Frozen):

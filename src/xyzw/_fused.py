@@ -343,7 +343,19 @@ def scalar_function(
         ns: dict[str, Any] = {"math": __import__("math")}
         exec(compile(src, f"<xyzw scalar kernel {getattr(kernel, '__name__', 'kernel')}>", "exec"), ns)
         fn = ns["f"]
+        # what compiling it takes (xyzw._compiled_scalar): its name and C source, made when first asked
+        flags = [isinstance(o, Tracer) and o.boolean for o in outs]
+        fn.xyzw_c = lambda: _compiled_scalar_source(prog, [c for comps in names for c in comps], list(zip(refs, flags, strict=True)), out)
     except Exception:  # not traceable (e.g. a boolean output): the dispatching path handles it
         fn = None
     _scalar_fns[key] = fn
     return fn
+
+
+def _compiled_scalar_source(prog: Any, args: list[str], refs: list[tuple[str, bool]], out: Any) -> tuple[str, str]:
+    from . import _compiled_scalar
+
+    single = not isinstance(out, tuple)
+    digest = hashlib.sha256(repr((prog.lines, prog.booleans, args, refs, single)).encode()).hexdigest()[:20]
+    module = f"xyzw_kernel_{digest}"
+    return module, _compiled_scalar.source(module, prog.lines, prog.booleans, args, refs, single)

@@ -209,7 +209,7 @@ def library(base: Path, name: str, source: str, n_pointers: int, *, c: bool) -> 
             pass  # a damaged library: built again below
     if name in _failed or (folder / f"{name}.failed").exists():
         return None
-    return _link(folder, name, n_pointers, _c_files(source) if c else _numba_files(name, source))
+    return link(folder, name, _c_files(source) if c else _numba_files(name, source), lambda so: _bind(so, n_pointers))
 
 
 def _emit_object(cfunc: Any) -> bytes:
@@ -243,9 +243,10 @@ def _c_files(source: str) -> Any:
     return lambda folder: ({"loop.c": source.encode()}, list(C_FLAGS))
 
 
-def _link(folder: Path, name: str, n_pointers: int, files: Any) -> Any:
-    """``cc`` over the files that ``files(folder)`` makes (name -> bytes) with its flags into ``folder/name.so``,
-    published only once it loads; None (and ``name.failed``) when anything fails."""
+def link(folder: Path, name: str, files: Any, bind: Any, suffix: str = ".so") -> Any:
+    """``cc`` over the files that ``files(folder)`` makes (name -> bytes) with its flags into ``folder/name`` +
+    ``suffix``, published only once ``bind(path)`` loads it; what ``bind`` returns, or None (and
+    ``name.failed``) when anything fails."""
     cc = compiler()
     if cc is None:
         return None
@@ -254,7 +255,7 @@ def _link(folder: Path, name: str, n_pointers: int, files: Any) -> Any:
         contents, flags = files(folder)
         from .io import atomic_output
 
-        with tempfile.TemporaryDirectory(dir=folder) as tmp, atomic_output(folder / f"{name}.so") as so:
+        with tempfile.TemporaryDirectory(dir=folder) as tmp, atomic_output(folder / f"{name}{suffix}") as so:
             paths = []
             for fname, data in contents.items():
                 paths.append(Path(tmp, fname))
@@ -262,7 +263,7 @@ def _link(folder: Path, name: str, n_pointers: int, files: Any) -> Any:
             done = subprocess.run([cc, *flags, "-o", str(so), *map(str, paths), "-lm"], capture_output=True, text=True, timeout=120)
             if done.returncode != 0:
                 raise OSError(f"{cc} failed: {done.stderr.strip()[:2000]}")
-            fn = _bind(so, n_pointers)  # loads before it is published
+            fn = bind(so)  # loads before it is published
         return fn
     except Exception as exc:  # no usable compiler, an unwritable cache, a numba that emits other helpers
         _failed.add(name)

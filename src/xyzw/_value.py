@@ -322,30 +322,71 @@ def _shaped(a: Any, trailing: tuple[int, ...] | None) -> Any:
     return a if trailing is None else a.reshape(*a.shape[:-1], *trailing)
 
 
-_traced_fns: dict[Any, Any] = {}
+class Traced:
+    """One kernel signature as a function of flat floats, ``f``: the inputs' components, then the parameters
+    named ``dyn`` (see :func:`traced`).
+
+    The kernel is traced on the first call (:func:`xyzw._fused.scalar_function`) into one plain-Python
+    function, which :mod:`xyzw._compiled_scalar` replaces by the compiled one once that is ready; a kernel
+    that does not trace is called as it is.
+    """
+
+    __slots__ = ("f", "sig")
+
+    def __init__(self, kernel: Any, widths: tuple[int, ...], static: dict[str, Any], dyn: tuple[str, ...]) -> None:
+        self.sig = (kernel, widths, static, dyn)
+        self.f: Any = self._first
+
+    def install(self, f: Any) -> None:
+        self.f = f
+
+    def _first(self, *xs: Any) -> Any:
+        from . import _compiled_scalar
+        from ._fused import scalar_function
+
+        kernel, widths, static, dyn = self.sig
+        fn = scalar_function(kernel, widths + (1,) * len(dyn), (False,) * len(widths) + (True,) * len(dyn), static, dyn)
+        self.f = _untraced(*self.sig) if fn is None else _compiled_scalar.tiered(fn, self.install)
+        return self.f(*xs)
+
+
+def _untraced(kernel: Any, widths: tuple[int, ...], static: dict[str, Any], dyn: tuple[str, ...]) -> Any:
+    """The kernel itself, called with the flat floats of :class:`Traced` (for a kernel that does not trace)."""
+    cuts = [sum(widths[:i]) for i in range(len(widths) + 1)]
+
+    def f(*xs: Any) -> Any:
+        comps = (tuple(xs[cuts[i] : cuts[i + 1]]) for i in range(len(widths)))
+        return kernel(*comps, **static, **dict(zip(dyn, xs[cuts[-1] :], strict=True)))
+
+    return f
+
+
+_traced: dict[Any, Traced] = {}
+
+
+def traced(kernel: Any, widths: tuple[int, ...], static: dict[str, Any] | None = None, dyn: tuple[str, ...] = ()) -> Traced:
+    """``kernel`` (a module-level function) for single values: inputs of ``widths`` components, the
+    parameters ``static`` fixed and those named ``dyn`` given as floats after the inputs' components, as one
+    function of all those floats (:class:`Traced`): the same numbers, without the dispatch of each
+    operation, and compiled once it has been called often where a C compiler is at hand. One per
+    signature (which must be hashable)."""
+    static = static or {}
+    key = (kernel, widths, tuple(static.items()), dyn)
+    t = _traced.get(key)
+    if t is None:
+        t = _traced.setdefault(key, Traced(kernel, widths, static, dyn))
+    return t
 
 
 def _scalar(kernel: Any, comps: list[Any], params: dict[str, Any]) -> Any:
-    """A single value: the kernel as one traced plain-Python function of floats, when it traces.
-
-    ``kernel`` is a module-level function (its traced form is cached by identity).
-    """
-    from ._fused import scalar_function
-
+    """A single value: the kernel as one traced function of floats (:func:`traced`)."""
     widths = tuple(len(c) for c in comps)
     # float parameters become arguments of the traced function (a tolerance, an angle): cached by their names
     dyn = {k: float(v) for k, v in params.items() if isinstance(v, (float, np.floating)) and not isinstance(v, bool)}
     static = {k: v for k, v in params.items() if k not in dyn} if dyn else params
     try:
-        key: Any = (kernel, widths, tuple(static.items()), tuple(dyn))
-        fn = _traced_fns.get(key, False)
+        fn = traced(kernel, widths, static, tuple(dyn)).f
     except TypeError:  # an unhashable parameter
-        key, fn = None, False
-    if fn is False:
-        fn = scalar_function(kernel, widths + (1,) * len(dyn), (False,) * len(comps) + (True,) * len(dyn), static, tuple(dyn))
-        if key is not None:
-            _traced_fns[key] = fn
-    if fn is None:
         return kernel(*comps, **params)
     if len(comps) == 1 and not dyn:
         return fn(*comps[0])

@@ -17,6 +17,7 @@ array([[0.5 , 0.  , 0.  ],
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import Any
 
@@ -25,7 +26,7 @@ import numpy as np
 from . import _checks, _lift
 from ._kernels import mat as _mat
 from ._kernels import num
-from ._value import call, packed, readonly
+from ._value import Traced, call, packed, readonly, traced
 from .errors import ShapeError, SingularMatrixError, format_indices
 
 __all__ = [
@@ -123,8 +124,30 @@ def inverse(m: Any, *, name: str = "m") -> Any:
     and condition number when cond₁(A) > 1 / (n · eps(dtype)). On lazy arrays
     (under ``jax.jit``, Dask) the singular elements come out NaN instead.
     """
+    if type(m) is np.ndarray and m.dtype is _F64 and m.ndim == 2 and m.shape[0] == m.shape[1]:
+        # one float64 matrix: the entries as Python floats through the kernel traced into one function
+        # (compiled once it has run often); input it would refuse, and singular matrices, take the path below
+        n = m.shape[0]
+        one = _ONE_INVERSE.get(n)
+        if one is not None:
+            vals = m.ravel().tolist()
+            if math.isfinite(sum(vals)):
+                out = one.f(*vals)
+                if out[-1] <= _LIMIT[n]:
+                    return packed(out[:-1], (n, n))
     a = _square(m, name)
     return readonly(checked_inverse(a, name))
+
+
+def _inverse_of_one(m: tuple[Any, ...], n: int) -> tuple[Any, ...]:
+    """The entries of M⁻¹ (no −0.0 from the cofactor signs), then the condition number: for one matrix."""
+    vals = _mat.inverse_checked(m, n)
+    return (*(x + 0.0 for x in vals[: n * n]), vals[n * n + 1])
+
+
+_F64 = np.dtype(np.float64)
+_ONE_INVERSE: dict[int, Traced] = {n: traced(_inverse_of_one, (n * n,), {"n": n}) for n in (2, 3, 4)}
+_LIMIT = {n: 1.0 / (n * float(np.finfo(np.float64).eps)) for n in (2, 3, 4)}
 
 
 def checked_inverse(a: Any, name: str) -> Any:

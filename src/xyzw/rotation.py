@@ -18,7 +18,7 @@ from . import _checks, _fused, _lift, linalg
 from ._kernels import mat as _mat
 from ._kernels import num
 from ._kernels import quat as _q
-from ._value import Lazy, apply, apply_array, array_repr, call, call_checking, call_finite, readonly, slot_setters, wider
+from ._value import Lazy, apply, apply_array, array_repr, call, call_checking, call_finite, packed, readonly, slot_setters, traced, wider
 from .errors import DegenerateInputError, FrameMismatchError, NotARotationError, ShapeError, format_indices
 from .vector import Point, Vector, plain3
 
@@ -26,6 +26,9 @@ if TYPE_CHECKING:
     from .euler import Euler
     from .quaternion import Quaternion
     from .transform import Transform
+
+# one rotation's matrix: the kernel as one function of the four floats (compiled once it has run often)
+_TO_MATRIX = traced(_q.to_matrix, (4,))
 
 
 def _quat(q: Any, name: str) -> Any:
@@ -266,6 +269,9 @@ class Rotation(Lazy):
 
     def as_matrix(self) -> Any:
         """Rotation matrices ``(..., 3, 3)``."""
+        c = self._c
+        if c is not None:
+            return packed(_TO_MATRIX.f(*c), (3, 3))
         return apply_array(_q.to_matrix, self, (3, 3))
 
     def as_transform(self) -> Transform:

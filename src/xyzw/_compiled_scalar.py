@@ -1,0 +1,184 @@
+"""Single values through compiled kernels: a traced kernel as one C function that Python calls directly.
+
+The scalar path runs long kernels (the 4x4 inverse, with its Newton step and
+condition estimate: some 500 operations) as one traced plain-Python function
+of floats (:func:`xyzw._fused.scalar_function`). Python pays 20-30 ns for each
+of those operations. Where the C loops can be built (Linux and a C compiler,
+:mod:`xyzw._native`), a traced function that has been called
+:data:`THRESHOLD` times is also compiled, on a background thread, into a
+CPython extension module of one function with the same arguments and result;
+from then on the calls go to it. The function is compiled without
+floating-point contraction or fast-math, so each ``+ - * /`` and ``sqrt``
+rounds as it does on Python floats; ``sin``, ``cos``, ``atan2`` and the other
+functions are libm's, which Python's ``math`` module calls too (``hypot`` is
+Python's own, within an ulp of libm's).
+
+Unlike the Python function, the C one raises nothing: a division by zero or
+``sqrt`` of a negative number gives inf or NaN, as on NumPy arrays; the
+kernels guard both sides of every select, so such values are never chosen.
+
+The modules live beside the C loops, in a folder per CPU, compiler and
+Python (its headers and ABI), and a later process loads them on first use.
+``XYZW_COMPILED_SCALAR=0`` turns this off.
+"""
+
+from __future__ import annotations
+
+import atexit
+import hashlib
+import importlib.machinery
+import importlib.util
+import os
+import sys
+import sysconfig
+import threading
+from pathlib import Path
+from typing import Any
+
+from . import _native
+
+# calls of one traced function before it is compiled: a value used once or twice never waits for a compiler
+THRESHOLD = int(os.environ.get("XYZW_COMPILED_SCALAR_AFTER", "64"))
+
+_lock = threading.Lock()
+_pending: dict[str, threading.Thread] = {}
+
+
+def enabled() -> bool:
+    return os.environ.get("XYZW_COMPILED_SCALAR", "1") != "0" and _native.enabled() and _native.compiler() is not None
+
+
+def _argument(i: int, name: str) -> str:
+    # an exact float is read without a call; anything else (an int, a NumPy scalar) converts or raises
+    return f"    const double {name} = PyFloat_CheckExact(args[{i}]) ? PyFloat_AS_DOUBLE(args[{i}]) : PyFloat_AsDouble(args[{i}]);\n"
+
+
+def source(module: str, lines: list[str], booleans: list[bool], args: list[str], refs: list[tuple[str, bool]], single: bool) -> str:
+    """A CPython extension module ``module`` whose function ``f(*args)`` returns ``refs`` (a tuple, or the one
+    value when ``single``): the traced kernel's assignments as C. ``refs`` pairs each output with whether
+    it is a boolean."""
+    body = "".join(_argument(i, a) for i, a in enumerate(args))
+    if args:
+        body += "    if (PyErr_Occurred()) return NULL;\n"
+    for line, boolean in zip(lines, booleans, strict=True):
+        name, expr = line.split(" = ", 1)
+        body += f"    const {'int' if boolean else 'double'} {name} = {_native._c_expr(expr)};\n"
+
+    def box(ref: str, boolean: bool) -> str:
+        return f"PyBool_FromLong({_native._c_expr(ref)})" if boolean else f"PyFloat_FromDouble({_native._c_expr(ref)})"
+
+    if single:
+        body += f"    return {box(*refs[0])};\n"
+    else:
+        body += f"    PyObject *out = PyTuple_New({len(refs)});\n    if (out == NULL) return NULL;\n"
+        for j, (ref, boolean) in enumerate(refs):
+            body += f"    PyObject *o{j} = {box(ref, boolean)};\n    if (o{j} == NULL) {{ Py_DECREF(out); return NULL; }}\n"
+            body += f"    PyTuple_SET_ITEM(out, {j}, o{j});\n"
+        body += "    return out;\n"
+    return (
+        "#define PY_SSIZE_T_CLEAN\n#include <Python.h>\n#include <math.h>\n\n"
+        "static PyObject *f(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {\n"
+        f"    if (nargs != {len(args)}) {{\n"
+        f'        PyErr_Format(PyExc_TypeError, "a compiled kernel takes {len(args)} numbers, got %zd", nargs);\n'
+        "        return NULL;\n    }\n"
+        f"{body}}}\n\n"
+        'static PyMethodDef methods[] = {{"f", (PyCFunction)(void (*)(void))f, METH_FASTCALL, NULL}, {NULL, NULL, 0, NULL}};\n'
+        f'static struct PyModuleDef definition = {{PyModuleDef_HEAD_INIT, "{module}", NULL, -1, methods}};\n'
+        f"PyMODINIT_FUNC PyInit_{module}(void) {{ return PyModule_Create(&definition); }}\n"
+    )
+
+
+_folder: list[Path | None] = []
+
+
+def folder() -> Path | None:
+    """This machine's and this Python's folder of compiled kernels (beside the C loops)."""
+    if not _folder:
+        from ._fused import cache_dir
+
+        c = _native.c_folder(cache_dir())
+        python = repr((sys.version, sysconfig.get_paths()["include"], sysconfig.get_config_var("EXT_SUFFIX")))
+        _folder.append(None if c is None else c / f"scalar-{hashlib.sha256(python.encode()).hexdigest()[:12]}")
+    return _folder[0]
+
+
+def _load(path: Path, module: str) -> Any:
+    loader = importlib.machinery.ExtensionFileLoader(module, str(path))
+    spec = importlib.util.spec_from_file_location(module, path, loader=loader)
+    if spec is None:
+        raise ImportError(f"cannot load {path}")
+    mod = importlib.util.module_from_spec(spec)
+    loader.exec_module(mod)
+    return mod.f
+
+
+def _build(where: Path, module: str, src: str) -> Any:
+    include = sysconfig.get_paths()["include"]
+    flags = (*_native.C_FLAGS, f"-I{include}")
+    suffix = sysconfig.get_config_var("EXT_SUFFIX") or ".so"
+    files = lambda _folder: ({"kernel.c": src.encode()}, list(flags))  # noqa: E731
+    return _native.link(where, module, files, lambda path: _load(path, module), suffix=suffix)
+
+
+def loaded(module: str) -> Any:
+    """The compiled function of ``module`` when it was built before (in this process or another), else None."""
+    where = folder()
+    if where is None:
+        return None
+    path = where / (module + (sysconfig.get_config_var("EXT_SUFFIX") or ".so"))
+    if path.exists():
+        try:
+            return _load(path, module)
+        except (ImportError, OSError):
+            return None
+    return None
+
+
+def build_later(module: str, src: str, done: Any) -> None:
+    """Compile ``module`` on a background thread and hand its function to ``done`` (not when the build fails)."""
+    where = folder()
+    if where is None or module in _native._failed or (where / f"{module}.failed").exists():
+        return
+    with _lock:
+        if module in _pending:
+            return
+
+        def work() -> None:
+            fn = _build(where, module, src)
+            if fn is not None:
+                done(fn)
+
+        t = _pending[module] = threading.Thread(target=work, name=f"xyzw-build-{module}", daemon=True)
+    t.start()
+
+
+def wait() -> None:
+    """Wait for the builds under way (tests and benchmarks, which time the compiled functions)."""
+    for t in list(_pending.values()):
+        t.join()
+
+
+def tiered(py: Any, install: Any) -> Any:
+    """What the scalar path calls for the traced function ``py``: its compiled function when one was built
+    before, else ``py`` behind a count that, at :data:`THRESHOLD` calls, ``install``\\ s ``py`` itself and starts
+    the build, whose function ``install`` puts in its place when it is ready."""
+    if not enabled():
+        return py
+    module, src = py.xyzw_c()
+    fn = loaded(module)
+    if fn is not None:
+        return fn
+    left = THRESHOLD
+
+    def counting(*xs: Any) -> Any:
+        nonlocal left
+        left -= 1
+        if left == 0:
+            install(py)
+            build_later(module, src, install)
+        return py(*xs)
+
+    return counting
+
+
+atexit.register(wait)  # a build under way when the program ends finishes (its module is there next time)

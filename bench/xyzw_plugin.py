@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 
 import xyzw as xw
-from xyzw import _fused
+from xyzw import _compiled_scalar, _fused
 
 
 def _q(r):
@@ -72,7 +72,7 @@ def _scalar(s):
         "a": xw.Vector(*s.a), "b": xw.Vector(*s.b), "A": xw.Transform.from_matrix(s.T1), "B": xw.Transform.from_matrix(s.T2),
         "h": xw.Homogeneous(*s.v4), "M": s.M, "inv": xw.linalg.inverse,
         "q1": xw.Rotation.from_quat_wxyz(s.q1), "q2": xw.Rotation.from_quat_wxyz(s.q2), "v": xw.Vector(*s.v), "t": s.t,
-        "e": np.array(s.euler), "Euler": xw.Euler, "Camera": xw.Camera, "Projection": xw.Projection,
+        "e": np.array(s.euler), "Euler": xw.Euler, "Rotation": xw.Rotation, "Camera": xw.Camera, "Projection": xw.Projection,
         "eye": s.eye, "center": s.center, "up": s.up, "fovy": s.fovy, "aspect": s.aspect, "near": s.near, "far": s.far,
     }  # fmt: skip
     arr = lambda r: np.asarray(r.array if hasattr(r, "array") else r, dtype=float)  # noqa: E731
@@ -89,7 +89,9 @@ def _scalar(s):
         "quat_rotate_vec": ("q1 @ v", arr),
         "quat_slerp": ("q1.slerp(q2, t)", _q),
         "quat_to_mat3": ("q1.as_matrix()", lambda r: np.asarray(r)),
-        "euler_to_quat": ("Euler(e, 'ZYX', frame='intrinsic').to_rotation()", _q),
+        # the one-call form, as for every peer (scipy's R.from_euler('ZYX', e)); xw.Euler(e, 'ZYX',
+        # frame='intrinsic').to_rotation() builds an Euler value on the way (docs/performance.md times both)
+        "euler_to_quat": ("Rotation.from_euler(e, 'ZYX', frame='intrinsic')", _q),
         "look_at": ("Camera.look_at(eye, center, up, forward='-z').view", lambda r: np.asarray(r.matrix)),
         "perspective": (
             "Projection.perspective(fovy, aspect, near, far, forward='-z', depth_range=(-1, 1))",
@@ -110,6 +112,12 @@ def register_impls(pb):
         def setup(s, op=op):
             table, ns = _scalar(s)
             stmt, canon = table[op]
+            # warm-up, as numba's compilation is not timed either: a kernel that the scalar path compiles
+            # (xyzw._compiled_scalar) is built, or loaded from the cache, after it has run often enough
+            code = compile(stmt, "<scalar>", "eval")
+            for _ in range(_compiled_scalar.THRESHOLD + 1):
+                eval(code, ns)
+            _compiled_scalar.wait()
             return stmt, ns, canon
 
         pb.register("scalar", op, "xyzw")(setup)

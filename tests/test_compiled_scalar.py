@@ -224,3 +224,15 @@ def test_the_traced_function_of_a_kernel_that_does_not_trace_is_the_kernel():
     t = _value.traced(branching, (1,))
     assert t.f(-2.0) == (2.0,) and t.f(3.0) == (3.0,)
     assert _value.traced(mat.det, (4,), {"n": 2}) is _value.traced(mat.det, (4,), {"n": 2})
+
+
+def test_an_unwritable_cache_leaves_the_python_function(monkeypatch, tmp_path):
+    blocked = tmp_path / "file"
+    blocked.write_text("not a folder")
+    monkeypatch.setenv("XYZW_CACHE_DIR", str(blocked / "cache"))
+    monkeypatch.setattr(_compiled_scalar, "_folder", [])
+    t = _value.Traced(quat.to_matrix, (4,), {}, ())
+    for _ in range(_compiled_scalar.THRESHOLD + 2):
+        assert t.f(1.0, 0.0, 0.0, 0.0) == quat.to_matrix((1.0, 0.0, 0.0, 0.0))
+    _compiled_scalar.wait()
+    assert type(t.f).__name__ == "function" and _compiled_scalar.folder() is None

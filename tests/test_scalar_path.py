@@ -47,7 +47,7 @@ def test_operations_on_single_values_make_no_arrays():
         t @ h,
     ]
     for v in results:
-        assert v._c is not None and v._a is None, type(v).__name__
+        assert v._c is not None and getattr(v, "_a", None) is None, type(v).__name__
         assert v.shape == () and getattr(v, "dtype", np.float64) == np.float64
 
 
@@ -147,7 +147,7 @@ def test_single_camera_and_projection_refuse_like_a_batch():
 
 def test_three_floats_build_a_vector_without_numpy_and_non_finite_ones_still_raise():
     v = xw.Vector(1.0, 2.0, 3.0)
-    assert v._a is None and v._c == (1.0, 2.0, 3.0)
+    assert getattr(v, "_a", None) is None and v._c == (1.0, 2.0, 3.0)
     with pytest.raises(xw.NonFiniteError):
         xw.Vector(1.0, float("nan"), 3.0)
     with pytest.raises(xw.NonFiniteError):
@@ -189,4 +189,4 @@ def test_values_pickle_round_trip_immutable_and_exact():
         with pytest.raises(AttributeError):
             w.frame = "elsewhere"
     single = pickle.loads(pickle.dumps(xw.Vector(1.0, 2.0, 3.0) + xw.Vector(1.0, 1.0, 1.0)))
-    assert single._c == (2.0, 3.0, 4.0) and (single + single)._a is None
+    assert single._c == (2.0, 3.0, 4.0) and getattr(single + single, "_a", None) is None

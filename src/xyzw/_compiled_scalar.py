@@ -96,7 +96,10 @@ def folder() -> Path | None:
     if not _folder:
         from ._fused import cache_dir
 
-        c = _native.c_folder(cache_dir())
+        try:
+            c = _native.c_folder(cache_dir())
+        except OSError:  # no cache folder can be made (a read-only home): nothing is compiled
+            c = None
         python = repr((sys.version, sysconfig.get_paths()["include"], sysconfig.get_config_var("EXT_SUFFIX")))
         _folder.append(None if c is None else c / f"scalar-{hashlib.sha256(python.encode()).hexdigest()[:12]}")
     return _folder[0]

@@ -117,7 +117,8 @@ class Lazy(Frozen):
 
     A single float64 value keeps its components as Python floats (``_c``) and
     makes its read-only array (``_a``) only when asked, once: the scalar path
-    (:func:`apply`) makes no array per operation.
+    (:func:`apply`) makes no array per operation. Until then ``_a`` is not set
+    (one slot fewer to set per value made).
     """
 
     __slots__ = ("_a", "_c")
@@ -128,7 +129,6 @@ class Lazy(Frozen):
     def _store(self, data: Any) -> None:
         """Set from a trusted read-only array or a tuple of one value's floats (row-major)."""
         if type(data) is tuple:
-            _set_lazy_a(self, None)
             _set_lazy_c(self, data)
         else:
             _set_lazy_a(self, data)
@@ -136,7 +136,10 @@ class Lazy(Frozen):
 
     def _data(self) -> Any:
         """The array, made from the floats on first use."""
-        a = self._a
+        try:
+            a = self._a
+        except AttributeError:  # one value's floats, whose array is made now
+            a = None
         if a is None:
             a = packed(self._c, self.TRAILING)
             _set_lazy_a(self, a)

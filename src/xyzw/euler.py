@@ -26,7 +26,7 @@ import numpy as np
 from . import _checks, _lift
 from ._kernels import num
 from ._kernels import quat as _q
-from ._value import Frozen, array_repr, call, packed, readonly
+from ._value import Lazy, Traced, array_repr, call, readonly, slot_setters, traced
 from .errors import ShapeError
 from .rotation import Rotation
 
@@ -73,33 +73,43 @@ def lock_tolerance(dtype: Any) -> float:
     return _LOCK_FLOAT32 if "float32" in str(dtype) else 5e-15
 
 
-class Euler(Frozen):
+class Euler(Lazy):
     """A batch of Euler-angle triples with their sequence and frame.
 
-    Invariant: ``angles.shape == (*shape, 3)``; ``seq`` upper-case.
+    Invariant: ``angles.shape == (*shape, 3)``; ``seq`` upper-case. One
+    float64 triple keeps its angles as Python floats (the scalar path).
     """
 
-    __slots__ = ("_axes", "angles", "frame", "seq")
-    angles: Any
+    __slots__ = ("_axes", "frame", "seq")
     seq: str
     frame: str
     _axes: tuple[int, int, int]
+    TRAILING = (3,)
 
     def __init__(self, angles: Any, seq: str, *, frame: str) -> None:
         s, axes = parse_seq(seq)
         f = parse_frame(frame)
-        c = angles.tolist() if type(angles) is np.ndarray and angles.shape == (3,) and angles.dtype == np.float64 else None
-        # one finite triple: a read-only copy straight from its floats
-        single = c is not None and math.isfinite(c[0] + c[1] + c[2])
-        a = packed(c, (3,)) if single else _checks.float_array(angles, "angles", (3,))
-        self._init(angles=a, seq=s, frame=f, _axes=axes)
+        c = single_triple(angles)
+        _set_seq(self, s)
+        _set_frame(self, f)
+        _set_axes(self, axes)
+        # one finite float64 triple: its floats (the array is made when asked for)
+        self._store(c if c is not None else _checks.float_array(angles, "angles", (3,)))
 
     @classmethod
     def _trusted(cls, angles: Any, seq: str, frame: str) -> Euler:
         obj = object.__new__(cls)
         s, axes = parse_seq(seq)
-        obj._init(angles=readonly(angles), seq=s, frame=frame, _axes=axes)
+        obj._store(readonly(angles))
+        _set_seq(obj, s)
+        _set_frame(obj, frame)
+        _set_axes(obj, axes)
         return obj
+
+    @property
+    def angles(self) -> Any:
+        """The angles ``(*shape, 3)`` in radians (read-only)."""
+        return self._data()
 
     @classmethod
     def heading_pitch_bank(cls, heading: Any, pitch: Any, bank: Any) -> Euler:
@@ -111,10 +121,6 @@ class Euler(Frozen):
     def yaw_pitch_roll(cls, yaw: Any, pitch: Any, roll: Any) -> Euler:
         """Intrinsic ``"ZYX"`` (aerospace / ROS RPY read from yaw): yaw about z, pitch about y, roll about x."""
         return cls(_stack3(yaw, pitch, roll), "ZYX", frame="intrinsic")
-
-    @property
-    def shape(self) -> tuple[int, ...]:
-        return tuple(self.angles.shape[:-1])
 
     @property
     def proper(self) -> bool:
@@ -144,10 +150,10 @@ class Euler(Frozen):
     def to_rotation(self) -> Rotation:
         """The rotation these angles describe (see the module docstring for the equations)."""
         # a product of three unit quaternions is unit to rounding; renormalising would add a rounding
-        a, axes, intrinsic = self.angles, self._axes, self.frame == "intrinsic"
-        if type(a) is np.ndarray and a.shape == (3,) and a.dtype == np.float64:  # one triple: floats in, floats kept
-            return Rotation._trusted(_euler_to_quat(tuple(a.tolist()), axes=axes, intrinsic=intrinsic))
-        return Rotation._trusted(call(_euler_to_quat, a, axes=axes, intrinsic=intrinsic))
+        c = self._c
+        if c is not None:  # one triple: floats in, floats kept
+            return Rotation._trusted(one_triple(self._axes, self.frame).f(*c))
+        return Rotation._trusted(call(_euler_to_quat, self._data(), axes=self._axes, intrinsic=self.frame == "intrinsic"))
 
     def to_matrix(self) -> Any:
         """The rotation matrices ``(..., 3, 3)`` (one pass: angles → quaternion → matrix)."""
@@ -208,6 +214,37 @@ def _euler_to_quat(a: Any, axes: tuple[int, int, int], intrinsic: bool) -> Any:
     return _q.from_euler(a[0], a[1], a[2], axes, intrinsic)
 
 
+_F64 = np.dtype(np.float64)
+
+
+def single_triple(angles: Any) -> tuple[float, float, float] | None:
+    """The floats of one finite float64 triple (a NumPy array of shape (3,), or a list or tuple of three
+    Python floats), else None."""
+    if type(angles) is np.ndarray:
+        if angles.dtype is not _F64 or angles.shape != (3,):
+            return None
+        a, b, c = angles.tolist()
+    elif type(angles) in (list, tuple) and len(angles) == 3:
+        a, b, c = angles
+        if type(a) is not float or type(b) is not float or type(c) is not float:
+            return None
+    else:
+        return None
+    return (a, b, c) if math.isfinite(a + b + c) else None
+
+
+_TO_QUAT: dict[tuple[tuple[int, int, int], str], Traced] = {}
+
+
+def one_triple(axes: tuple[int, int, int], frame: str) -> Traced:
+    """The unit quaternion of one triple of floats, ``one_triple(axes, frame).f(a0, a1, a2)``: the kernel
+    traced into one function of them (compiled once it has run often)."""
+    t = _TO_QUAT.get((axes, frame))
+    if t is None:
+        t = _TO_QUAT[(axes, frame)] = traced(_euler_to_quat, (3,), {"axes": axes, "intrinsic": frame == "intrinsic"})
+    return t
+
+
 def _euler_to_matrix(a: Any, axes: tuple[int, int, int], intrinsic: bool) -> Any:
     return _q.to_matrix(_q.from_euler(a[0], a[1], a[2], axes, intrinsic))
 
@@ -235,3 +272,6 @@ def wrap_angle(theta: Any) -> Any:
     if isinstance(a, np.ndarray) and a.ndim == 0:
         return np.asarray(num.wrap_angle(float(a)), dtype=a.dtype)
     return readonly(num.wrap_angle(a))
+
+
+_set_seq, _set_frame, _set_axes = slot_setters(Euler, "seq", "frame", "_axes")

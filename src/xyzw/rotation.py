@@ -10,6 +10,7 @@ Vector([0., 1., 0.])
 
 from __future__ import annotations
 
+import math
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -90,7 +91,10 @@ class Rotation(Lazy):
     def _trusted(cls, wxyz: Any, to: str | None = None, frm: str | None = None) -> Rotation:
         """From trusted unit quaternions ``(..., 4)`` or, for one float64 rotation, a tuple of its floats."""
         obj = _new(cls)
-        obj._store(readonly(wxyz))
+        if type(wxyz) is tuple:  # one rotation's floats (the scalar path: as Lazy._store does, without the calls)
+            _set_floats(obj, wxyz)
+        else:
+            obj._store(readonly(wxyz))
         _set_to(obj, to)
         _set_frm(obj, frm)
         return obj
@@ -201,9 +205,23 @@ class Rotation(Lazy):
     @classmethod
     def from_euler(cls, angles: Any, seq: str, *, frame: str) -> Rotation:
         """From Euler angles; see :class:`xyzw.Euler` for ``seq`` and ``frame``."""
-        from .euler import Euler
+        if type(angles) is _NDARRAY and angles.dtype is _F64 and angles.shape == (3,) and type(seq) is str:
+            # one triple of a convention seen before: its floats through the traced kernel, no Euler in between
+            one = _EULER_ONE.get((seq, frame))
+            if one is not None:
+                a, b, c = angles.tolist()
+                if math.isfinite(a + b + c):
+                    obj = _new(cls)
+                    _set_floats(obj, one.f(a, b, c))
+                    _set_to(obj, None)
+                    _set_frm(obj, None)
+                    return obj
+        from . import euler
 
-        return Euler(angles, seq, frame=frame).to_rotation()
+        e = euler.Euler(angles, seq, frame=frame)
+        if type(seq) is str:
+            _EULER_ONE[(seq, frame)] = euler.one_triple(e._axes, e.frame)
+        return e.to_rotation()
 
     @classmethod
     def from_two_vectors(cls, a: Any, b: Any) -> Rotation:
@@ -469,7 +487,10 @@ class Rotation(Lazy):
 
 
 _new = object.__new__
-_set_to, _set_frm = slot_setters(Rotation, "to", "frm")
+_NDARRAY = np.ndarray
+_F64 = np.dtype(np.float64)
+_EULER_ONE: dict[tuple[str, str], Any] = {}  # (seq as given, frame) -> xyzw.euler.one_triple's function
+_set_to, _set_frm, _set_floats = slot_setters(Rotation, "to", "frm", "_c")
 
 
 def _nonzero(v: Any, message: str) -> None:

@@ -159,7 +159,8 @@ class Transform(Lazy):
 
     def __init__(self, matrix: Any) -> None:
         t = Transform.from_matrix(matrix)
-        self._init(_a=t._a, _c=t._c, kind=t.kind, to=None, frm=None)
+        self._store(t._data() if t._c is None else t._c)
+        self._init(kind=t.kind, to=None, frm=None)
 
     @classmethod
     def _trusted(cls, matrix: Any, kind: TransformKind, to: str | None = None, frm: str | None = None) -> Transform:

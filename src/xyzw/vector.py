@@ -63,7 +63,7 @@ class _Triple(Lazy):
         if len(components) == 3:
             x, y, z = components
             if type(x) is float and type(y) is float and type(z) is float and x - x == 0.0 and y - y == 0.0 and z - z == 0.0:
-                self._init(_a=None, _c=components, frame=frame)  # three finite Python floats
+                self._init(_c=components, frame=frame)  # three finite Python floats (the array is made when asked)
                 return
         a = _components_to_array(components, type(self).__name__.lower(), 3)
         self._init(_a=a, _c=single_components(a, (3,)), frame=frame)

@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 
 from xyzw import _fused, _native
-from xyzw._kernels import num, quat
+from xyzw._kernels import affine, mat, num, quat
 
 from . import fused_script
 
@@ -105,9 +105,10 @@ def test_c_selects_keep_python_semantics_for_nan_and_signed_zeros(monkeypatch):
 
 @needs_cc
 @pytest.mark.skipif(platform.machine().lower() not in ("x86_64", "amd64"), reason="reads x86-64 assembly")
-def test_c_loops_are_vectorised(tmp_path):
-    """The tiles let the compiler vectorise the kernel: packed double multiplies in the loop's assembly."""
-    loop, _, _ = _fused.compiled(quat.to_matrix, (4,), (False,), {}, (), (1,))
+def test_c_loops_with_a_square_root_are_vectorised_in_tiles(tmp_path):
+    """The tiles let the compiler vectorise the kernel: packed square roots in the loop's assembly."""
+    loop, _, _ = _fused.compiled(quat.normalize, (4,), (False,), {}, (), (1,))
+    assert "c0_0[64]" in loop.c_source  # the tile of the first component
     src = tmp_path / "loop.c"
     src.write_text(loop.c_source)
     flags = [f for f in _native.C_FLAGS if f != "-shared"]
@@ -116,4 +117,47 @@ def test_c_loops_are_vectorised(tmp_path):
     )
     assert done.returncode == 0, done.stderr
     asm = (tmp_path / "loop.s").read_text()
-    assert "mulpd" in asm  # mulpd/vmulpd: two to eight doubles per instruction
+    assert "sqrtpd" in asm and "divpd" in asm  # (v)sqrtpd, (v)divpd: two to eight doubles per instruction
+
+
+def test_which_c_loops_run_in_tiles():
+    """Tiles where a short kernel takes a square root and calls no libm function; the others run over the
+    interleaved arrays (memory-bound, too wide to tile, or scalar anyway at their libm calls)."""
+
+    def tiled(kernel, widths):
+        loop, _, _ = _fused.compiled(kernel, widths, (False,) * len(widths), {}, (), (1,) * len(widths))
+        return "[64]" in loop.c_source
+
+    assert tiled(quat.normalize, (4,)) and tiled(quat.from_matrix, (9,))
+    assert not tiled(quat.mul, (4, 4)) and not tiled(quat.to_matrix, (4,)) and not tiled(quat.from_rotvec, (3,))
+    assert not tiled(lambda m: mat.inverse_checked(m, 4), (16,))  # 651 lines over 16 components
+
+
+@needs_cc
+@pytest.mark.parametrize(
+    "kernel, widths, strides",
+    [(quat.normalize, (4,), (1,)), (quat.mul, (4, 4), (1, 0)), (affine.compose, (16, 16), (0, 1)), (quat.from_rotvec, (3,), (1,))],
+    ids=["normalize", "mul", "compose", "from_rotvec"],
+)
+def test_tiled_and_direct_c_loops_give_the_same_bits(kernel, widths, strides, tmp_path):
+    from xyzw._trace import Tracer, trace
+
+    prog, names, out = trace(kernel, widths, (False,) * len(widths), {})
+    outs = out if isinstance(out, tuple) else (out,)
+    refs = [o.name if isinstance(o, Tracer) else repr(float(o)) for o in outs]
+    n, rng = 1000, np.random.default_rng(2)
+    inputs = [rng.standard_normal((n if s else 1, w)) for w, s in zip(widths, strides, strict=True)]
+    row = next(a for a in inputs if a.shape[0] == n)
+    row[3] = [math.nan] + [0.0] * (row.shape[1] - 1)  # a non-finite row raises the flag either way
+    results = []
+    for tiled in (True, False):
+        src = _native.c_source(prog.lines, prog.booleans, names, refs, refs, strides, tiled=tiled)
+        assert ("[64]" in src) is tiled
+        fn = _native.library(tmp_path, f"loop_{tiled}", src, len(widths) + 1, c=True)
+        assert fn is not None
+        o = np.empty((n, len(refs)))
+        bad = fn(*(a.ctypes.data for a in inputs), o.ctypes.data, n)
+        results.append((bad, o))
+    assert results[0][0] == results[1][0] == 1
+    np.testing.assert_array_equal(results[0][1], results[1][1])
+    assert (np.signbit(results[0][1]) == np.signbit(results[1][1])).all()

@@ -236,3 +236,29 @@ def test_an_unwritable_cache_leaves_the_python_function(monkeypatch, tmp_path):
         assert t.f(1.0, 0.0, 0.0, 0.0) == quat.to_matrix((1.0, 0.0, 0.0, 0.0))
     _compiled_scalar.wait()
     assert type(t.f).__name__ == "function" and _compiled_scalar.folder() is None
+
+
+SEQUENCES = ["XYZ", "XZY", "YXZ", "YZX", "ZXY", "ZYX", "XYX", "XZX", "YXY", "YZY", "ZXZ", "ZYZ"]
+
+
+@pytest.mark.parametrize("frame", ["intrinsic", "extrinsic"])
+def test_one_euler_triple_through_the_compiled_kernel(frame):
+    from xyzw import euler
+
+    angles = np.random.default_rng(11).uniform(-4, 4, (4, 3))
+    for seq in SEQUENCES:
+        axes = euler.parse_seq(seq)[1]
+        batch = xw.Rotation.from_euler(angles, seq, frame=frame).wxyz
+        _warm(euler.one_triple(axes, frame), 0.1, 0.2, 0.3)
+        for i in range(4):
+            c = tuple(angles[i].tolist())
+            want = euler._euler_to_quat(c, axes=axes, intrinsic=frame == "intrinsic")  # on Python floats
+            one = xw.Rotation.from_euler(angles[i], seq.lower(), frame=frame)
+            assert one.shape == () and one.wxyz.tolist() == list(want), (seq, i)
+            np.testing.assert_allclose(one.wxyz, batch[i], rtol=0, atol=4e-16)  # NumPy's own sin and cos
+            assert xw.Euler(angles[i], seq, frame=frame).to_rotation().wxyz.tolist() == list(want)
+            assert xw.Euler(c, seq, frame=frame).to_rotation().wxyz.tolist() == list(want)
+    with pytest.raises(ValueError, match="`frame` must be 'intrinsic'"):
+        xw.Rotation.from_euler(angles[0], "ZYX", frame=["intrinsic"])
+    with pytest.raises(xw.NonFiniteError, match="angles"):
+        xw.Rotation.from_euler(np.array([np.nan, 0.0, 0.0]), "ZYX", frame=frame)

@@ -14,8 +14,10 @@ functions are libm's, which Python's ``math`` module calls too (``hypot`` is
 Python's own, within an ulp of libm's).
 
 Unlike the Python function, the C one raises nothing: a division by zero or
-``sqrt`` of a negative number gives inf or NaN, as on NumPy arrays; the
-kernels guard both sides of every select, so such values are never chosen.
+``sqrt`` of a negative number gives inf or NaN, as on NumPy arrays. Both sides
+of a select are computed, so this happens on the side a kernel does not
+choose (the traced Python function raises there); the public operations check
+their input before the kernel runs.
 
 The modules live beside the C loops, in a folder per CPU, compiler and
 Python (its headers and ABI), and a later process loads them on first use.
@@ -50,7 +52,10 @@ def enabled() -> bool:
 
 def _argument(i: int, name: str) -> str:
     # an exact float is read without a call; anything else (an int, a NumPy scalar) converts or raises
-    return f"    const double {name} = PyFloat_CheckExact(args[{i}]) ? PyFloat_AS_DOUBLE(args[{i}]) : PyFloat_AsDouble(args[{i}]);\n"
+    return (
+        f"    double {name};\n    if (PyFloat_CheckExact(args[{i}])) {name} = PyFloat_AS_DOUBLE(args[{i}]);\n"
+        f"    else if (({name} = PyFloat_AsDouble(args[{i}])) == -1.0 && PyErr_Occurred()) return NULL;\n"
+    )
 
 
 def source(module: str, lines: list[str], booleans: list[bool], args: list[str], refs: list[tuple[str, bool]], single: bool) -> str:
@@ -58,8 +63,6 @@ def source(module: str, lines: list[str], booleans: list[bool], args: list[str],
     value when ``single``): the traced kernel's assignments as C. ``refs`` pairs each output with whether
     it is a boolean."""
     body = "".join(_argument(i, a) for i, a in enumerate(args))
-    if args:
-        body += "    if (PyErr_Occurred()) return NULL;\n"
     for line, boolean in zip(lines, booleans, strict=True):
         name, expr = line.split(" = ", 1)
         body += f"    const {'int' if boolean else 'double'} {name} = {_native._c_expr(expr)};\n"
@@ -100,9 +103,13 @@ def folder() -> Path | None:
             c = _native.c_folder(cache_dir())
         except OSError:  # no cache folder can be made (a read-only home): nothing is compiled
             c = None
-        python = repr((sys.version, sysconfig.get_paths()["include"], sysconfig.get_config_var("EXT_SUFFIX")))
+        python = repr((sys.version, sysconfig.get_paths()["include"], _suffix()))
         _folder.append(None if c is None else c / f"scalar-{hashlib.sha256(python.encode()).hexdigest()[:12]}")
     return _folder[0]
+
+
+def _suffix() -> str:
+    return str(sysconfig.get_config_var("EXT_SUFFIX") or ".so")  # e.g. .cpython-311-x86_64-linux-gnu.so
 
 
 def _load(path: Path, module: str) -> Any:
@@ -118,9 +125,8 @@ def _load(path: Path, module: str) -> Any:
 def _build(where: Path, module: str, src: str) -> Any:
     include = sysconfig.get_paths()["include"]
     flags = (*_native.C_FLAGS, f"-I{include}")
-    suffix = sysconfig.get_config_var("EXT_SUFFIX") or ".so"
     files = lambda _folder: ({"kernel.c": src.encode()}, list(flags))  # noqa: E731
-    return _native.link(where, module, files, lambda path: _load(path, module), suffix=suffix)
+    return _native.link(where, module, files, lambda path: _load(path, module), suffix=_suffix())
 
 
 def loaded(module: str) -> Any:
@@ -128,7 +134,7 @@ def loaded(module: str) -> Any:
     where = folder()
     if where is None:
         return None
-    path = where / (module + (sysconfig.get_config_var("EXT_SUFFIX") or ".so"))
+    path = where / (module + _suffix())
     if path.exists():
         try:
             return _load(path, module)
@@ -167,8 +173,11 @@ def tiered(py: Any, install: Any) -> Any:
     the build, whose function ``install`` puts in its place when it is ready."""
     if not enabled():
         return py
-    module, src = py.xyzw_c()
-    fn = loaded(module)
+    try:
+        module, src = py.xyzw_c()
+        fn = loaded(module)
+    except Exception:  # code this layer cannot write as C: the traced function serves (it gives the same numbers)
+        return py
     if fn is not None:
         return fn
     left = THRESHOLD

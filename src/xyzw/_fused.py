@@ -355,7 +355,7 @@ def scalar_function(
 def _compiled_scalar_source(prog: Any, args: list[str], refs: list[tuple[str, bool]], out: Any) -> tuple[str, str]:
     from . import _compiled_scalar
 
-    single = not isinstance(out, tuple)
-    digest = hashlib.sha256(repr((prog.lines, prog.booleans, args, refs, single)).encode()).hexdigest()[:20]
-    module = f"xyzw_kernel_{digest}"
-    return module, _compiled_scalar.source(module, prog.lines, prog.booleans, args, refs, single)
+    # named after its source, so that a module built from other code (an older xyzw's) is never loaded
+    src = _compiled_scalar.source("MODULE", prog.lines, prog.booleans, args, refs, not isinstance(out, tuple))
+    module = f"xyzw_kernel_{hashlib.sha256(src.encode()).hexdigest()[:20]}"
+    return module, src.replace("MODULE", module)

@@ -142,44 +142,66 @@ def _c_expr(expr: str) -> str:
 
 # elements per tile of the C loops: their inputs and outputs, one array per component, stay in L1
 C_TILE = 64
+_LIBM_CALLS = ("math.sin(", "math.cos(", "math.tan(", "math.exp(", "math.log(", "math.atan2(", "math.hypot(", " ** ")
+
+
+def worth_tiling(lines: list[str]) -> bool:
+    """Whether a traced kernel's C loop runs in tiles (:func:`c_source`): when it takes a square root, calls
+    no libm function and is short. Vectorising then pays for the copies in and out of the tiles (normalising
+    10⁶ quaternions on one core: 9.8 ms in tiles, 18.5 ms without). A libm call keeps the tile's loop scalar
+    anyway, and the other kernels are bound by memory or too wide to tile: without tiles the 4x4 inverse
+    took 83 ms instead of 145, the quaternion product 4.3 instead of 5.8 and one rotation applied to 10⁶
+    vectors 1.85 instead of 1.96."""
+    return len(lines) < 100 and any("math.sqrt(" in x for x in lines) and not any(f in x for x in lines for f in _LIBM_CALLS)
 
 
 def c_source(
-    lines: list[str], booleans: list[bool], in_names: list[list[str]], refs: list[str], finite_refs: list[str], strides: tuple[int, ...]
+    lines: list[str],
+    booleans: list[bool],
+    in_names: list[list[str]],
+    refs: list[str],
+    finite_refs: list[str],
+    strides: tuple[int, ...],
+    tiled: bool | None = None,
 ) -> str:
     """A traced kernel as a C function ``SYMBOL(inputs..., out, n)`` over flat float64 arrays (the inputs at
     compile-time strides, like the numba loops) that returns whether any of ``finite_refs`` is non-finite.
 
-    The loop runs a tile of :data:`C_TILE` elements at a time: the interleaved inputs are copied into one
-    array per component, the kernel runs over those, and its outputs are interleaved back. gcc vectorises
-    the middle loop; over the interleaved arrays themselves (9 outputs a row, say) it vectorised nothing.
+    In tiles (``tiled``, by default :func:`worth_tiling`) the loop runs :data:`C_TILE` elements at a time:
+    the interleaved inputs are copied into one array per component, the kernel runs over those, and its
+    outputs are interleaved back. gcc vectorises the middle loop; over the interleaved arrays themselves it
+    vectorised nothing. Otherwise the kernel runs over the interleaved arrays, an element at a time.
     """
+    if tiled is None:
+        tiled = worth_tiling(lines)
     width = len(refs)
+    index = "i0 + k" if tiled else "k"
     gather = [
         f"c{i}_{j}[k] = p{i}[{len(comps)} * (i0 + k) + {j}];" for i, comps in enumerate(in_names) if strides[i] for j in range(len(comps))
     ]
     body = [
-        f"const double {c} = {f'c{i}_{j}[k]' if strides[i] else f'p{i}[{j}]'};"
+        f"const double {c} = {(f'c{i}_{j}[k]' if tiled else f'p{i}[{len(comps)} * k + {j}]') if strides[i] else f'p{i}[{j}]'};"
         for i, comps in enumerate(in_names)
         for j, c in enumerate(comps)
     ]
     for line, boolean in zip(lines, booleans, strict=True):
         name, expr = line.split(" = ", 1)
         body.append(f"const {'int' if boolean else 'double'} {name} = {_c_expr(expr)};")
-    body += [f"o{j}[k] = {_c_expr(r)};" for j, r in enumerate(refs)]
+    body += [f"{f'o{j}[k]' if tiled else f'out[{width} * k + {j}]'} = {_c_expr(r)};" for j, r in enumerate(refs)]
     if finite_refs:  # r - r is NaN exactly when r is inf or NaN (the numba loops' test)
         body += [f"const double nf = {' + '.join(f'({r} - {r})' for r in finite_refs)};", "bad |= nf != nf;"]
-    scatter = [f"out[{width} * (i0 + k) + {j}] = o{j}[k];" for j in range(width)]
+    scatter = [f"out[{width} * ({index}) + {j}] = o{j}[k];" for j in range(width)]
     arrays = [f"c{i}_{j}" for i, comps in enumerate(in_names) if strides[i] for j in range(len(comps))] + [f"o{j}" for j in range(width)]
     params = "".join(f"const double *restrict p{i}, " for i in range(len(in_names)))
 
-    def loop(stmts: list[str]) -> str:
-        return "        for (int64_t k = 0; k < m; k++) {\n" + "".join(f"            {x}\n" for x in stmts) + "        }\n"
+    def loop(stmts: list[str], bound: str = "m", indent: str = "        ") -> str:
+        return f"{indent}for (int64_t k = 0; k < {bound}; k++) {{\n" + "".join(f"{indent}    {x}\n" for x in stmts) + f"{indent}}}\n"
 
+    head = f"#include <math.h>\n#include <stdint.h>\n\nint32_t {SYMBOL}({params}double *restrict out, int64_t n) {{\n    int64_t bad = 0;\n"
+    if not tiled:
+        return f"{head}{loop(body, 'n', '    ')}    return bad != 0;\n}}\n"
     return (
-        "#include <math.h>\n#include <stdint.h>\n\n"
-        f"int32_t {SYMBOL}({params}double *restrict out, int64_t n) {{\n"
-        f"    int64_t bad = 0;\n    double {', '.join(f'{a}[{C_TILE}]' for a in arrays)};\n"
+        f"{head}    double {', '.join(f'{a}[{C_TILE}]' for a in arrays)};\n"
         f"    for (int64_t i0 = 0; i0 < n; i0 += {C_TILE}) {{\n        const int64_t m = n - i0 < {C_TILE} ? n - i0 : {C_TILE};\n"
         f"{loop(gather) if gather else ''}{loop(body)}{loop(scatter)}    }}\n    return bad != 0;\n}}\n"
     )

@@ -205,7 +205,7 @@ class Rotation(Lazy):
     @classmethod
     def from_euler(cls, angles: Any, seq: str, *, frame: str) -> Rotation:
         """From Euler angles; see :class:`xyzw.Euler` for ``seq`` and ``frame``."""
-        if type(angles) is _NDARRAY and angles.dtype is _F64 and angles.shape == (3,) and type(seq) is str:
+        if type(angles) is _NDARRAY and angles.dtype is _F64 and angles.shape == (3,) and type(seq) is str and type(frame) is str:
             # one triple of a convention seen before: its floats through the traced kernel, no Euler in between
             one = _EULER_ONE.get((seq, frame))
             if one is not None:
@@ -219,7 +219,7 @@ class Rotation(Lazy):
         from . import euler
 
         e = euler.Euler(angles, seq, frame=frame)
-        if type(seq) is str:
+        if type(seq) is str and type(frame) is str:
             _EULER_ONE[(seq, frame)] = euler.one_triple(e._axes, e.frame)
         return e.to_rotation()
 

@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 
 import xyzw as xw
-from xyzw import _compiled_scalar, _fused
+from xyzw import _compiled_scalar, _fused, _value
 
 
 def _q(r):
@@ -115,7 +115,7 @@ def register_impls(pb):
             # warm-up, as numba's compilation is not timed either: a kernel that the scalar path compiles
             # (xyzw._compiled_scalar) is built, or loaded from the cache, after it has run often enough
             code = compile(stmt, "<scalar>", "eval")
-            for _ in range(_compiled_scalar.THRESHOLD + 1):
+            for _ in range(_value.COMPILE_AFTER + 1):
                 eval(code, ns)
             _compiled_scalar.wait()
             return stmt, ns, canon

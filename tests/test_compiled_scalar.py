@@ -147,8 +147,8 @@ def test_a_kernel_is_compiled_after_it_has_run_often_and_loaded_by_later_process
     assert first["out"] == first["want"]
     (module,) = (tmp_path / "fused" / "c").glob("*/scalar-*/*.so")
     stamp = module.stat().st_mtime_ns
-    later = _run(tmp_path, 1)  # found on the first call: nothing is compiled again
-    assert later["kinds"] == ["builtin_function_or_method"] * 2 and later["out"] == later["want"]
+    later = _run(tmp_path, 5)  # found at the 5th call, and taken at once: nothing is compiled again
+    assert later["kinds"] == ["function"] * 4 + ["builtin_function_or_method"] * 2 and later["out"] == later["want"]
     assert module.stat().st_mtime_ns == stamp
     few = _run(tmp_path / "other", 3)  # called fewer times than the threshold: never compiled
     assert set(few["kinds"]) == {"function"} and not list((tmp_path / "other").glob("fused/c/*/scalar-*/*.so"))
@@ -182,7 +182,7 @@ def test_kernels_are_kept_per_python(monkeypatch, tmp_path):
 
 def _warm(t, *args):
     """Call ``t.f`` until it is the compiled function (built, or loaded from the cache)."""
-    for _ in range(_compiled_scalar.THRESHOLD + 1):
+    for _ in range(_value.COMPILE_AFTER + 1):
         t.f(*args)
     _compiled_scalar.wait()
     assert type(t.f).__name__ == "builtin_function_or_method"
@@ -232,7 +232,7 @@ def test_an_unwritable_cache_leaves_the_python_function(monkeypatch, tmp_path):
     monkeypatch.setenv("XYZW_CACHE_DIR", str(blocked / "cache"))
     monkeypatch.setattr(_compiled_scalar, "_folder", [])
     t = _value.Traced(quat.to_matrix, (4,), {}, ())
-    for _ in range(_compiled_scalar.THRESHOLD + 2):
+    for _ in range(_value.COMPILE_AFTER + 2):
         assert t.f(1.0, 0.0, 0.0, 0.0) == quat.to_matrix((1.0, 0.0, 0.0, 0.0))
     _compiled_scalar.wait()
     assert type(t.f).__name__ == "function" and _compiled_scalar.folder() is None

@@ -5,7 +5,7 @@ condition estimate: some 500 operations) as one traced plain-Python function
 of floats (:func:`xyzw._fused.scalar_function`). Python pays 20-30 ns for each
 of those operations. Where the C loops can be built (Linux and a C compiler,
 :mod:`xyzw._native`), a traced function that has been called
-:data:`THRESHOLD` times is also compiled, on a background thread, into a
+:data:`xyzw._value.COMPILE_AFTER` times is also compiled, on a background thread, into a
 CPython extension module of one function with the same arguments and result;
 from then on the calls go to it. The function is compiled without
 floating-point contraction or fast-math, so each ``+ - * /`` and ``sqrt``
@@ -20,7 +20,8 @@ choose (the traced Python function raises there); the public operations check
 their input before the kernel runs.
 
 The modules live beside the C loops, in a folder per CPU, compiler and
-Python (its headers and ABI), and a later process loads them on first use.
+Python (its headers and ABI); a later process loads one when its traced
+function reaches the threshold, and nothing is looked up before then.
 ``XYZW_COMPILED_SCALAR=0`` turns this off.
 """
 
@@ -38,9 +39,6 @@ from pathlib import Path
 from typing import Any
 
 from . import _native
-
-# calls of one traced function before it is compiled: a value used once or twice never waits for a compiler
-THRESHOLD = int(os.environ.get("XYZW_COMPILED_SCALAR_AFTER", "64"))
 
 _lock = threading.Lock()
 _pending: dict[str, threading.Thread] = {}
@@ -167,30 +165,21 @@ def wait() -> None:
         t.join()
 
 
-def tiered(py: Any, install: Any) -> Any:
-    """What the scalar path calls for the traced function ``py``: its compiled function when one was built
-    before, else ``py`` behind a count that, at :data:`THRESHOLD` calls, ``install``\\ s ``py`` itself and starts
-    the build, whose function ``install`` puts in its place when it is ready."""
+def promote(py: Any, install: Any) -> None:
+    """The traced function ``py`` has run :data:`xyzw._value.COMPILE_AFTER` times: ``install`` its compiled function when one
+    was built before (in this process or another), else start the build, whose function ``install`` puts
+    in place when it is ready. Nothing happens where nothing can be compiled."""
     if not enabled():
-        return py
+        return
     try:
         module, src = py.xyzw_c()
         fn = loaded(module)
     except Exception:  # code this layer cannot write as C: the traced function serves (it gives the same numbers)
-        return py
+        return
     if fn is not None:
-        return fn
-    left = THRESHOLD
-
-    def counting(*xs: Any) -> Any:
-        nonlocal left
-        left -= 1
-        if left == 0:
-            install(py)
-            build_later(module, src, install)
-        return py(*xs)
-
-    return counting
+        install(fn)
+    else:
+        build_later(module, src, install)
 
 
 atexit.register(wait)  # a build under way when the program ends finishes (its module is there next time)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 import struct
 import threading
 from typing import Any
@@ -325,6 +326,11 @@ def _shaped(a: Any, trailing: tuple[int, ...] | None) -> Any:
     return a if trailing is None else a.reshape(*a.shape[:-1], *trailing)
 
 
+# calls of one traced function before it is compiled (xyzw._compiled_scalar): a value used a few times
+# never waits for a compiler or looks for one
+COMPILE_AFTER = int(os.environ.get("XYZW_COMPILED_SCALAR_AFTER", "64"))
+
+
 class Traced:
     """One kernel signature as a function of flat floats, ``f``: the inputs' components, then the parameters
     named ``dyn`` (see :func:`traced`).
@@ -344,13 +350,30 @@ class Traced:
         self.f = f
 
     def _first(self, *xs: Any) -> Any:
-        from . import _compiled_scalar
         from ._fused import scalar_function
 
         kernel, widths, static, dyn = self.sig
         fn = scalar_function(kernel, widths + (1,) * len(dyn), (False,) * len(widths) + (True,) * len(dyn), static, dyn)
-        self.f = _untraced(*self.sig) if fn is None else _compiled_scalar.tiered(fn, self.install)
+        self.f = _untraced(*self.sig) if fn is None else self._counting(fn)
         return self.f(*xs)
+
+    def _counting(self, py: Any) -> Any:
+        """``py`` behind a count of its calls: at :data:`COMPILE_AFTER` it serves on its own, and
+        :func:`xyzw._compiled_scalar.promote` installs the compiled function (or starts building it). Until
+        then nothing is looked up or compiled: a value used a few times never pays for it."""
+        left = COMPILE_AFTER
+
+        def counting(*xs: Any) -> Any:
+            nonlocal left
+            left -= 1
+            if left == 0:
+                from . import _compiled_scalar
+
+                self.f = py
+                _compiled_scalar.promote(py, self.install)
+            return py(*xs)
+
+        return counting
 
 
 def _untraced(kernel: Any, widths: tuple[int, ...], static: dict[str, Any], dyn: tuple[str, ...]) -> Any:

@@ -489,7 +489,7 @@ class Rotation(Lazy):
 _new = object.__new__
 _NDARRAY = np.ndarray
 _F64 = np.dtype(np.float64)
-_EULER_ONE: dict[tuple[str, str], Any] = {}  # (seq as given, frame) -> xyzw.euler.one_triple's function
+_EULER_ONE: dict[tuple[str, str], Any] = {}  # (seq as given, frame) -> its xyzw.euler.one_triple (a Traced)
 _set_to, _set_frm, _set_floats = slot_setters(Rotation, "to", "frm", "_c")
 
 

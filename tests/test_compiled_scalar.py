@@ -42,10 +42,21 @@ def _compile(kernel, widths, bare):
 
 @pytest.fixture(scope="module")
 def compiled_kernels():
-    """Every kernel compiled (two at a time: the compiler runs outside the GIL)."""
-    sigs = {name: (kernel, *_signature(specs)) for name, (kernel, specs) in KERNELS.items()}
+    """Every kernel compiled (two modules at a time: the compiler runs outside the GIL; kernels whose traced
+    code is the same share one module, built once)."""
+    traced = {}
+    for name, (kernel, specs) in KERNELS.items():
+        py = _fused.scalar_function(kernel, *_signature(specs), {}, ())
+        assert py is not None, f"{name} does not trace"
+        traced[name] = (py, *py.xyzw_c())
+    sources = {module: src for _, module, src in traced.values()}
     with ThreadPoolExecutor(2) as pool:
-        done = dict(zip(sigs, pool.map(lambda s: _compile(*s), sigs.values()), strict=True))
+        list(pool.map(lambda m: _compiled_scalar.loaded(m) or _compiled_scalar._build(_compiled_scalar.folder(), m, sources[m]), sources))
+    done = {}
+    for name, (py, module, src) in traced.items():
+        fn = _compiled_scalar.loaded(module)
+        assert fn is not None, f"no compiled kernel {module} for {name}"
+        done[name] = (py, fn, src)
     return done
 
 

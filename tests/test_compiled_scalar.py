@@ -273,3 +273,36 @@ def test_one_euler_triple_through_the_compiled_kernel(frame):
         xw.Rotation.from_euler(angles[0], "ZYX", frame=["intrinsic"])
     with pytest.raises(xw.NonFiniteError, match="angles"):
         xw.Rotation.from_euler(np.array([np.nan, 0.0, 0.0]), "ZYX", frame=frame)
+
+
+def test_one_transform_product_through_the_compiled_kernel():
+    from xyzw import transform
+    from xyzw._kernels import affine
+
+    rng = np.random.default_rng(5)
+    pairs = [
+        (
+            xw.Transform.from_translation(rng.standard_normal(3)) @ xw.Transform.from_rotation(xw.Rotation.random(rng=i)),
+            xw.Transform.from_scaling(rng.uniform(0.5, 2, 3)),
+        )
+        for i in range(4)
+    ]
+    _warm(transform._COMPOSE, *pairs[0][0]._c, *pairs[0][1]._c)
+    for a, b in pairs:
+        ab = a @ b
+        assert ab.shape == () and ab.matrix.tolist() == np.reshape(affine.compose(a._c, b._c), (4, 4)).tolist()
+        batch = xw.Transform.from_matrix(np.stack([a.matrix, a.matrix])) @ xw.Transform.from_matrix(np.stack([b.matrix, b.matrix]))
+        np.testing.assert_array_equal(batch.matrix[1], ab.matrix)
+    tagged = pairs[0][0].with_frames("world", "body")
+    with pytest.raises(xw.FrameMismatchError, match="cannot compose"):
+        tagged @ pairs[1][1].with_frames("camera", None)
+
+
+def test_composed_kinds_that_depend_on_a_scale_are_not_remembered():
+    K = xw.TransformKind
+    r = xw.Transform.from_rotation(xw.Rotation.random(rng=0))
+    uniform, stretched = xw.Transform.from_scaling(2.0), xw.Transform.from_scaling([1.0, 2.0, 3.0])
+    assert uniform.kind is stretched.kind is K.SCALE
+    for _ in range(2):  # the second time round, from the kinds remembered by the first
+        assert (uniform @ r).kind is K.SIMILARITY and (stretched @ r).kind is K.AFFINE
+        assert (r @ r).kind is K.ROTATION and (xw.Transform.from_translation([1.0, 0.0, 0.0]) @ r).kind is K.RIGID

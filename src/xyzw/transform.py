@@ -25,7 +25,7 @@ from . import _checks, _lift, linalg
 from ._kernels import affine as _aff
 from ._kernels import mat as _mat
 from ._kernels import num
-from ._value import Lazy, apply, array_repr, call, call_checking, readonly, slot_setters, wider
+from ._value import Lazy, apply, array_repr, call, call_checking, readonly, slot_setters, traced, wider
 from .errors import FrameMismatchError, NotARotationError, ShapeError, SingularMatrixError, XyzwError, format_indices
 from .rotation import Rotation
 from .vector import Homogeneous, Normal, Point, Vector, plain3
@@ -105,17 +105,28 @@ def _scale_class(m: Any) -> str:
     return _DIAG
 
 
+_COMPOSED: dict[tuple[str, str], TransformKind] = {}  # by the kinds' values (an Enum member hashes in Python)
+
+
 def compose_kind(ka: TransformKind, kb: TransformKind, a: Any, b: Any) -> TransformKind:
     """The kind of ``a @ b`` (``a``, ``b`` the transforms, whose matrices decide only for scales)."""
+    key = (ka._value_, kb._value_)
+    known = _COMPOSED.get(key)
+    if known is not None:
+        return known
     if ka is K.SCALE and kb is K.SCALE:
         return K.SCALE
     la, ta = _PARTS[ka]
     lb, tb = _PARTS[kb]
+    fixed = True  # whether the kinds alone decide (not a scale's matrix): then it is kept for the next time
     if la == _DIAG and lb not in (_I, _DIAG):
-        la = _scale_class(a.matrix)
+        la, fixed = _scale_class(a.matrix), False
     if lb == _DIAG and la not in (_I, _DIAG):
-        lb = _scale_class(b.matrix)
-    return _kind_of(_join_linear(la, lb), ta or tb)
+        lb, fixed = _scale_class(b.matrix), False
+    kind = _kind_of(_join_linear(la, lb), ta or tb)
+    if fixed:
+        _COMPOSED[key] = kind
+    return kind
 
 
 class Decomposition(NamedTuple):
@@ -166,7 +177,10 @@ class Transform(Lazy):
     def _trusted(cls, matrix: Any, kind: TransformKind, to: str | None = None, frm: str | None = None) -> Transform:
         """From trusted matrices ``(..., 4, 4)`` or, for one float64 transform, a tuple of its 16 floats."""
         obj = _new(cls)
-        obj._store(readonly(matrix))
+        if type(matrix) is tuple:  # one transform's floats (as Lazy._store does, without the calls)
+            _set_floats(obj, matrix)
+        else:
+            obj._store(readonly(matrix))
         _set_kind(obj, kind)
         _set_to(obj, to)
         _set_frm(obj, frm)
@@ -373,7 +387,9 @@ class Transform(Lazy):
 
     # --- algebra ------------------------------------------------------------
     def __matmul__(self, other: Any) -> Any:
-        if isinstance(other, Homogeneous):  # first: the cheapest dispatch for the scalar path
+        if type(other) is Transform:  # first, then homogeneous coordinates: the cheapest dispatch for the scalar path
+            return self.compose(other)
+        if isinstance(other, Homogeneous):
             c, d = self._c, other._c
             if c is not None and d is not None:  # the kernel straight on the floats (apply's own first branch)
                 return Homogeneous._trusted(_aff.apply_homogeneous(c, d))
@@ -408,7 +424,10 @@ class Transform(Lazy):
                 f"the left maps from {self.frm!r} but the right maps to {other.to!r} "
                 f"(frames: left to={self.to!r}, frm={self.frm!r}; right to={other.to!r}, frm={other.frm!r})"
             )
-        if (self._c is None or other._c is None) and self.matrix.shape != other.matrix.shape:
+        c, d = self._c, other._c
+        if c is not None and d is not None:  # two single transforms: their floats through the traced kernel
+            return Transform._trusted(_COMPOSE.f(*c, *d), compose_kind(self.kind, other.kind, self, other), self.to, other.frm)
+        if self.matrix.shape != other.matrix.shape:
             _checks.broadcast_batch(left=self.shape, right=other.shape)
         m = apply(_aff.compose, self, other, matrix=(True, True), trailing=(4, 4))
         kind = compose_kind(self.kind, other.kind, self, other)
@@ -547,7 +566,9 @@ class Transform(Lazy):
 
 
 _new = object.__new__
-_set_kind, _set_to, _set_frm = slot_setters(Transform, "kind", "to", "frm")
+_set_kind, _set_to, _set_frm, _set_floats = slot_setters(Transform, "kind", "to", "frm", "_c")
+# the product of two single transforms: the kernel as one function of their 32 floats (compiled once it has run often)
+_COMPOSE = traced(_aff.compose, (16, 16))
 
 
 def _apply_normal(m: Any, n: Any) -> Any:

@@ -34,7 +34,7 @@ def _compile(kernel, widths, bare):
     """The kernel traced (the Python function) and compiled now (the C function), in this machine's cache."""
     py = _fused.scalar_function(kernel, widths, bare, {}, ())
     assert py is not None, "the kernel does not trace"
-    module, src = py.xyzw_c()
+    module, src = _compiled_scalar.named_source(*py.xyzw_program)
     fn = _compiled_scalar.loaded(module) or _compiled_scalar._build(_compiled_scalar.folder(), module, src)
     assert fn is not None, f"no compiled kernel {module}"
     return py, fn, src
@@ -48,7 +48,7 @@ def compiled_kernels():
     for name, (kernel, specs) in KERNELS.items():
         py = _fused.scalar_function(kernel, *_signature(specs), {}, ())
         assert py is not None, f"{name} does not trace"
-        traced[name] = (py, *py.xyzw_c())
+        traced[name] = (py, *_compiled_scalar.named_source(*py.xyzw_program))
     sources = {module: src for _, module, src in traced.values()}
     with ThreadPoolExecutor(2) as pool:
         list(pool.map(lambda m: _compiled_scalar.loaded(m) or _compiled_scalar._build(_compiled_scalar.folder(), m, sources[m]), sources))
@@ -306,3 +306,11 @@ def test_composed_kinds_that_depend_on_a_scale_are_not_remembered():
     for _ in range(2):  # the second time round, from the kinds remembered by the first
         assert (uniform @ r).kind is K.SIMILARITY and (stretched @ r).kind is K.AFFINE
         assert (r @ r).kind is K.ROTATION and (xw.Transform.from_translation([1.0, 0.0, 0.0]) @ r).kind is K.RIGID
+
+
+def test_a_bad_compile_threshold_is_refused_by_name():
+    for bad in ("0", "many"):
+        env = {**os.environ, "XYZW_COMPILED_SCALAR_AFTER": bad}
+        done = subprocess.run([sys.executable, "-c", "import xyzw"], capture_output=True, text=True, env=env, timeout=120)
+        assert done.returncode != 0
+        assert f"XYZW_COMPILED_SCALAR_AFTER must be a whole number of calls >= 1, got '{bad}'" in done.stderr

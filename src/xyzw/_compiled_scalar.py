@@ -89,6 +89,15 @@ def source(module: str, lines: list[str], booleans: list[bool], args: list[str],
     )
 
 
+def named_source(lines: list[str], booleans: list[bool], args: list[str], refs: list[tuple[str, bool]], single: bool) -> tuple[str, str]:
+    """(module name, :func:`source`) of a traced program (what :func:`xyzw._fused.scalar_function` keeps as
+    its function's ``xyzw_program``): named after its source, so a module built from other code (an older
+    xyzw's) is never loaded."""
+    src = source("MODULE", lines, booleans, args, refs, single)
+    module = f"xyzw_kernel_{hashlib.sha256(src.encode()).hexdigest()[:20]}"
+    return module, src.replace("MODULE", module)
+
+
 _folder: list[Path | None] = []
 
 
@@ -172,7 +181,7 @@ def promote(py: Any, install: Any) -> None:
     if not enabled():
         return
     try:
-        module, src = py.xyzw_c()
+        module, src = named_source(*py.xyzw_program)
         fn = loaded(module)
     except Exception:  # code this layer cannot write as C: the traced function serves (it gives the same numbers)
         return

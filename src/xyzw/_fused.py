@@ -343,19 +343,11 @@ def scalar_function(
         ns: dict[str, Any] = {"math": __import__("math")}
         exec(compile(src, f"<xyzw scalar kernel {getattr(kernel, '__name__', 'kernel')}>", "exec"), ns)
         fn = ns["f"]
-        # what compiling it takes (xyzw._compiled_scalar): its name and C source, made when first asked
+        # what compiling it takes (xyzw._compiled_scalar.named_source): the program, its arguments, its results
         flags = [isinstance(o, Tracer) and o.boolean for o in outs]
-        fn.xyzw_c = lambda: _compiled_scalar_source(prog, [c for comps in names for c in comps], list(zip(refs, flags, strict=True)), out)
+        arg_names = [c for comps in names for c in comps]
+        fn.xyzw_program = (prog.lines, prog.booleans, arg_names, list(zip(refs, flags, strict=True)), not isinstance(out, tuple))
     except Exception:  # not traceable (e.g. a boolean output): the dispatching path handles it
         fn = None
     _scalar_fns[key] = fn
     return fn
-
-
-def _compiled_scalar_source(prog: Any, args: list[str], refs: list[tuple[str, bool]], out: Any) -> tuple[str, str]:
-    from . import _compiled_scalar
-
-    # named after its source, so that a module built from other code (an older xyzw's) is never loaded
-    src = _compiled_scalar.source("MODULE", prog.lines, prog.booleans, args, refs, not isinstance(out, tuple))
-    module = f"xyzw_kernel_{hashlib.sha256(src.encode()).hexdigest()[:20]}"
-    return module, src.replace("MODULE", module)

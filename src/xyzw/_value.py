@@ -326,9 +326,21 @@ def _shaped(a: Any, trailing: tuple[int, ...] | None) -> Any:
     return a if trailing is None else a.reshape(*a.shape[:-1], *trailing)
 
 
+def _calls_before_compiling() -> int:
+    """``XYZW_COMPILED_SCALAR_AFTER``: calls of one traced function before it is compiled (64 by default)."""
+    text = os.environ.get("XYZW_COMPILED_SCALAR_AFTER", "64")
+    try:
+        n = int(text)
+    except ValueError:
+        n = 0
+    if n < 1:
+        raise ValueError(f"XYZW_COMPILED_SCALAR_AFTER must be a whole number of calls >= 1, got {text!r}")
+    return n
+
+
 # calls of one traced function before it is compiled (xyzw._compiled_scalar): a value used a few times
 # never waits for a compiler or looks for one
-COMPILE_AFTER = int(os.environ.get("XYZW_COMPILED_SCALAR_AFTER", "64"))
+COMPILE_AFTER = _calls_before_compiling()
 
 
 class Traced:

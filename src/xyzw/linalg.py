@@ -124,9 +124,17 @@ def inverse(m: Any, *, name: str = "m") -> Any:
     and condition number when cond₁(A) > 1 / (n · eps(dtype)). On lazy arrays
     (under ``jax.jit``, Dask) the singular elements come out NaN instead.
     """
+    one = _inverse_of_one_matrix(m)
+    if one is not None:
+        return one
+    return readonly(_checked_batch_inverse(_square(m, name), name))
+
+
+def _inverse_of_one_matrix(m: Any) -> Any:
+    """The inverse of one finite, invertible float64 ``(n, n)`` matrix (n = 2, 3, 4), from its entries as
+    Python floats through the kernel traced into one function (compiled once it has run often); None for
+    anything else, which the batch path checks and refuses with its messages."""
     if type(m) is np.ndarray and m.dtype is _F64 and m.ndim == 2 and m.shape[0] == m.shape[1]:
-        # one float64 matrix: the entries as Python floats through the kernel traced into one function
-        # (compiled once it has run often); input it would refuse, and singular matrices, take the path below
         n = m.shape[0]
         one = _ONE_INVERSE.get(n)
         if one is not None:
@@ -135,8 +143,7 @@ def inverse(m: Any, *, name: str = "m") -> Any:
                 out = one.f(*vals)
                 if out[-1] <= _LIMIT[n]:
                     return packed(out[:-1], (n, n))
-    a = _square(m, name)
-    return readonly(checked_inverse(a, name))
+    return None
 
 
 def _inverse_of_one(m: tuple[Any, ...], n: int) -> tuple[Any, ...]:
@@ -151,13 +158,13 @@ _LIMIT = {n: 1.0 / (n * float(np.finfo(np.float64).eps)) for n in (2, 3, 4)}
 
 
 def checked_inverse(a: Any, name: str) -> Any:
+    """The inverse of each of the square matrices ``a``; a singular element raises (see :func:`inverse`)."""
+    one = _inverse_of_one_matrix(a)  # a single matrix: on Python floats (the batch path makes a dozen small arrays)
+    return one if one is not None else _checked_batch_inverse(a, name)
+
+
+def _checked_batch_inverse(a: Any, name: str) -> Any:
     n = a.shape[-1]
-    if a.ndim == 2 and type(a) is np.ndarray and a.dtype == np.float64:
-        # a single matrix: the checks on Python floats (the batch path below makes a dozen small arrays)
-        vals = call(_mat.inverse_checked, a, matrix=(True,), traced=True, n=n).tolist()
-        cond = vals[n * n + 1]
-        if cond <= 1.0 / (n * _checks.eps(a.dtype)):
-            return packed([v + 0.0 for v in vals[: n * n]], (n, n))  # no -0.0 from the cofactor signs
     inv, d, cond = _inverse_unchecked(a)
     limit = 1.0 / (n * _checks.eps(a.dtype))
     bad = ~(cond <= limit)

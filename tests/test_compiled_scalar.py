@@ -35,9 +35,9 @@ def _compile(kernel, widths, bare):
     py = _fused.scalar_function(kernel, widths, bare, {}, ())
     assert py is not None, "the kernel does not trace"
     module, src = _compiled_scalar.named_source(*py.xyzw_program)
-    fn = _compiled_scalar.loaded(module) or _compiled_scalar._build(_compiled_scalar.folder(), module, src)
-    assert fn is not None, f"no compiled kernel {module}"
-    return py, fn, src
+    mod = _compiled_scalar.loaded(module) or _compiled_scalar._build(_compiled_scalar.folder(), module, src)
+    assert mod is not None, f"no compiled kernel {module}"
+    return py, mod.f, src
 
 
 @pytest.fixture(scope="module")
@@ -54,9 +54,9 @@ def compiled_kernels():
         list(pool.map(lambda m: _compiled_scalar.loaded(m) or _compiled_scalar._build(_compiled_scalar.folder(), m, sources[m]), sources))
     done = {}
     for name, (py, module, src) in traced.items():
-        fn = _compiled_scalar.loaded(module)
-        assert fn is not None, f"no compiled kernel {module} for {name}"
-        done[name] = (py, fn, src)
+        mod = _compiled_scalar.loaded(module)
+        assert mod is not None, f"no compiled kernel {module} for {name}"
+        done[name] = (py, mod.f, src)
     return done
 
 

@@ -48,19 +48,23 @@ def enabled() -> bool:
     return os.environ.get("XYZW_COMPILED_SCALAR", "1") != "0" and _native.enabled() and _native.compiler() is not None
 
 
-def _argument(i: int, name: str) -> str:
-    # an exact float is read without a call; anything else (an int, a NumPy scalar) converts or raises
-    return (
-        f"    double {name};\n    if (PyFloat_CheckExact(args[{i}])) {name} = PyFloat_AS_DOUBLE(args[{i}]);\n"
-        f"    else if (({name} = PyFloat_AsDouble(args[{i}])) == -1.0 && PyErr_Occurred()) return NULL;\n"
-    )
-
-
-def source(module: str, lines: list[str], booleans: list[bool], args: list[str], refs: list[tuple[str, bool]], single: bool) -> str:
+def source(
+    module: str,
+    lines: list[str],
+    booleans: list[bool],
+    args: list[str],
+    refs: list[tuple[str, bool]],
+    single: bool,
+    extra: tuple[str, str] = ("", ""),
+) -> str:
     """A CPython extension module ``module`` whose function ``f(*args)`` returns ``refs`` (a tuple, or the one
     value when ``single``): the traced kernel's assignments as C. ``refs`` pairs each output with whether
-    it is a boolean."""
-    body = "".join(_argument(i, a) for i, a in enumerate(args))
+    it is a boolean.
+
+    The kernel is the C function ``compute(x)`` of the arguments' doubles, which ``f`` calls; ``extra``
+    (C code, and entries of the module's method table) may call it too
+    (:mod:`xyzw._compiled_method`)."""
+    body = "".join(f"    const double {a} = x[{i}];\n" for i, a in enumerate(args))
     for line, boolean in zip(lines, booleans, strict=True):
         name, expr = line.split(" = ", 1)
         body += f"    const {'int' if boolean else 'double'} {name} = {_native._c_expr(expr)};\n"
@@ -76,24 +80,36 @@ def source(module: str, lines: list[str], booleans: list[bool], args: list[str],
             body += f"    PyObject *o{j} = {box(ref, boolean)};\n    if (o{j} == NULL) {{ Py_DECREF(out); return NULL; }}\n"
             body += f"    PyTuple_SET_ITEM(out, {j}, o{j});\n"
         body += "    return out;\n"
+    n = len(args)
+    code, entries = extra
     return (
         "#define PY_SSIZE_T_CLEAN\n#include <Python.h>\n#include <math.h>\n\n"
+        f"static PyObject *compute(const double *x) {{\n    (void)x;\n{body}}}\n\n"
         "static PyObject *f(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {\n"
-        f"    if (nargs != {len(args)}) {{\n"
-        f'        PyErr_Format(PyExc_TypeError, "a compiled kernel takes {len(args)} numbers, got %zd", nargs);\n'
+        f"    if (nargs != {n}) {{\n"
+        f'        PyErr_Format(PyExc_TypeError, "a compiled kernel takes {n} numbers, got %zd", nargs);\n'
         "        return NULL;\n    }\n"
-        f"{body}}}\n\n"
-        'static PyMethodDef methods[] = {{"f", (PyCFunction)(void (*)(void))f, METH_FASTCALL, NULL}, {NULL, NULL, 0, NULL}};\n'
+        f"    double x[{max(n, 1)}];\n"
+        f"    for (Py_ssize_t i = 0; i < {n}; i++) {{\n"
+        # an exact float is read without a call; anything else (an int, a NumPy scalar) converts or raises
+        "        if (PyFloat_CheckExact(args[i])) x[i] = PyFloat_AS_DOUBLE(args[i]);\n"
+        "        else if ((x[i] = PyFloat_AsDouble(args[i])) == -1.0 && PyErr_Occurred()) return NULL;\n"
+        "    }\n    return compute(x);\n}\n\n"
+        f"{code}"
+        'static PyMethodDef methods[] = {{"f", (PyCFunction)(void (*)(void))f, METH_FASTCALL, NULL}, '
+        f"{entries}{{NULL, NULL, 0, NULL}}}};\n"
         f'static struct PyModuleDef definition = {{PyModuleDef_HEAD_INIT, "{module}", NULL, -1, methods}};\n'
         f"PyMODINIT_FUNC PyInit_{module}(void) {{ return PyModule_Create(&definition); }}\n"
     )
 
 
-def named_source(lines: list[str], booleans: list[bool], args: list[str], refs: list[tuple[str, bool]], single: bool) -> tuple[str, str]:
+def named_source(
+    lines: list[str], booleans: list[bool], args: list[str], refs: list[tuple[str, bool]], single: bool, extra: tuple[str, str] = ("", "")
+) -> tuple[str, str]:
     """(module name, :func:`source`) of a traced program (what :func:`xyzw._fused.scalar_function` keeps as
     its function's ``xyzw_program``): named after its source, so a module built from other code (an older
     xyzw's) is never loaded."""
-    src = source("MODULE", lines, booleans, args, refs, single)
+    src = source("MODULE", lines, booleans, args, refs, single, extra)
     module = f"xyzw_kernel_{hashlib.sha256(src.encode()).hexdigest()[:20]}"
     return module, src.replace("MODULE", module)
 
@@ -126,7 +142,7 @@ def _load(path: Path, module: str) -> Any:
         raise ImportError(f"cannot load {path}")
     mod = importlib.util.module_from_spec(spec)
     loader.exec_module(mod)
-    return mod.f
+    return mod
 
 
 def _build(where: Path, module: str, src: str) -> Any:
@@ -137,7 +153,7 @@ def _build(where: Path, module: str, src: str) -> Any:
 
 
 def loaded(module: str) -> Any:
-    """The compiled function of ``module`` when it was built before (in this process or another), else None."""
+    """The compiled module ``module`` (its function is ``f``) when it was built before (in this process or another), else None."""
     where = folder()
     if where is None:
         return None
@@ -151,7 +167,7 @@ def loaded(module: str) -> Any:
 
 
 def build_later(module: str, src: str, done: Any) -> None:
-    """Compile ``module`` on a background thread and hand its function to ``done`` (not when the build fails)."""
+    """Compile ``module`` on a background thread and hand it to ``done`` (not when the build fails)."""
     where = folder()
     if where is None or module in _native._failed or (where / f"{module}.failed").exists():
         return
@@ -160,9 +176,9 @@ def build_later(module: str, src: str, done: Any) -> None:
             return
 
         def work() -> None:
-            fn = _build(where, module, src)
-            if fn is not None:
-                done(fn)
+            mod = _build(where, module, src)
+            if mod is not None:
+                done(mod)
 
         t = _pending[module] = threading.Thread(target=work, name=f"xyzw-build-{module}", daemon=True)
     t.start()
@@ -174,19 +190,21 @@ def wait() -> None:
         t.join()
 
 
-def promote(py: Any, install: Any) -> None:
-    """The traced function ``py`` has run :data:`xyzw._value.COMPILE_AFTER` times: ``install`` its compiled function when one
-    was built before (in this process or another), else start the build, whose function ``install`` puts
-    in place when it is ready. Nothing happens where nothing can be compiled."""
+def promote(py: Any, install: Any, method: Any = None) -> None:
+    """The traced function ``py`` has run :data:`xyzw._value.COMPILE_AFTER` times: ``install`` its compiled module
+    when one was built before (in this process or another), else start the build, whose module ``install``
+    puts in place when it is ready. ``method`` (a :class:`xyzw._compiled_method.Composition`, or None) adds
+    its C code to the module. Nothing happens where nothing can be compiled."""
     if not enabled():
         return
     try:
-        module, src = named_source(*py.xyzw_program)
-        fn = loaded(module)
+        lines, booleans, args, refs, single = py.xyzw_program
+        module, src = named_source(lines, booleans, args, refs, single, method.glue() if method is not None else ("", ""))
+        mod = loaded(module)
     except Exception:  # code this layer cannot write as C: the traced function serves (it gives the same numbers)
         return
-    if fn is not None:
-        install(fn)
+    if mod is not None:
+        install(mod)
     else:
         build_later(module, src, install)
 

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import os
 import struct
 import threading
@@ -349,17 +350,23 @@ class Traced:
 
     The kernel is traced on the first call (:func:`xyzw._fused.scalar_function`) into one plain-Python
     function, which :mod:`xyzw._compiled_scalar` replaces by the compiled one once that is ready; a kernel
-    that does not trace is called as it is.
+    that does not trace is called as it is. ``method`` (a :class:`xyzw._compiled_method.Composition`) is
+    compiled with it and put in place then too.
     """
 
-    __slots__ = ("f", "sig")
+    __slots__ = ("f", "method", "sig")
 
-    def __init__(self, kernel: Any, widths: tuple[int, ...], static: dict[str, Any], dyn: tuple[str, ...]) -> None:
+    def __init__(self, kernel: Any, widths: tuple[int, ...], static: dict[str, Any], dyn: tuple[str, ...], method: Any = None) -> None:
         self.sig = (kernel, widths, static, dyn)
+        self.method = method
         self.f: Any = self._first
 
-    def install(self, f: Any) -> None:
-        self.f = f
+    def install(self, module: Any) -> None:
+        """Take the compiled module's function (and bind its method, where this kernel has one)."""
+        self.f = module.f
+        if self.method is not None:
+            with contextlib.suppress(Exception):  # a type whose slots the C code cannot reach: its Python method stays
+                self.method.bind(module)
 
     def _first(self, *xs: Any) -> Any:
         from ._fused import scalar_function
@@ -382,7 +389,7 @@ class Traced:
                 from . import _compiled_scalar
 
                 self.f = py
-                _compiled_scalar.promote(py, self.install)
+                _compiled_scalar.promote(py, self.install, self.method)
             return py(*xs)
 
         return counting
@@ -402,17 +409,21 @@ def _untraced(kernel: Any, widths: tuple[int, ...], static: dict[str, Any], dyn:
 _traced: dict[Any, Traced] = {}
 
 
-def traced(kernel: Any, widths: tuple[int, ...], static: dict[str, Any] | None = None, dyn: tuple[str, ...] = ()) -> Traced:
+def traced(
+    kernel: Any, widths: tuple[int, ...], static: dict[str, Any] | None = None, dyn: tuple[str, ...] = (), method: Any = None
+) -> Traced:
     """``kernel`` (a module-level function) for single values: inputs of ``widths`` components, the
     parameters ``static`` fixed and those named ``dyn`` given as floats after the inputs' components, as one
     function of all those floats (:class:`Traced`): the same numbers, without the dispatch of each
     operation, and compiled once it has been called often where a C compiler is at hand. One per
-    signature (which must be hashable)."""
+    signature (which must be hashable); ``method`` is compiled with it (:class:`Traced`)."""
     static = static or {}
     key = (kernel, widths, tuple(static.items()), dyn)
     t = _traced.get(key)
     if t is None:
         t = _traced.setdefault(key, Traced(kernel, widths, static, dyn))
+    if method is not None:
+        t.method = method
     return t
 
 

@@ -16,6 +16,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from . import _checks, _fused, _lift, linalg
+from ._compiled_method import Composition
 from ._kernels import mat as _mat
 from ._kernels import num
 from ._kernels import quat as _q
@@ -366,7 +367,10 @@ class Rotation(Lazy):
         """``self @ other``: apply ``other`` first (renormalised, so long chains do not drift)."""
         if self.frm is not None and other.to is not None and self.frm != other.to:
             raise FrameMismatchError(f"cannot compose R_{self.to}_{self.frm} @ R_{other.to}_{other.frm}: {self.frm!r} != {other.to!r}")
-        if (self._c is None or other._c is None) and self.wxyz.shape != other.wxyz.shape:
+        c, d = self._c, other._c
+        if c is not None and d is not None:  # two single rotations: their floats through the traced kernel
+            return Rotation._trusted(_COMPOSE_ONE.f(*c, *d), self.to, other.frm)
+        if self.wxyz.shape != other.wxyz.shape:
             _checks.broadcast_batch(left=self.shape, right=other.shape)
         return Rotation._trusted(apply(_compose, self, other), self.to, other.frm)
 
@@ -570,6 +574,11 @@ def _from_foreign_matrix(a: Any, orthonormalize: bool, atol: float | None) -> An
 def _compose(a: Any, b: Any) -> Any:
     """The Hamilton product, renormalised so that long chains of products do not drift."""
     return _q.renormalize(_q.mul(a, b))
+
+
+# the product of two single rotations, compiled once it has run often, and with it R @ S as one C method
+# (xyzw._compiled_method)
+_COMPOSE_ONE = traced(_compose, (4, 4), method=Composition(Rotation, 4))
 
 
 def _normalize_xyzw(q: Any, tol: float) -> Any:

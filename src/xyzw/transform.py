@@ -22,6 +22,7 @@ from typing import Any, NamedTuple
 import numpy as np
 
 from . import _checks, _lift, linalg
+from ._compiled_method import Composition
 from ._kernels import affine as _aff
 from ._kernels import mat as _mat
 from ._kernels import num
@@ -127,6 +128,15 @@ def compose_kind(ka: TransformKind, kb: TransformKind, a: Any, b: Any) -> Transf
     if fixed:
         _COMPOSED[key] = kind
     return kind
+
+
+def fixed_kind(ka: TransformKind, kb: TransformKind) -> TransformKind | None:
+    """The kind of a product of transforms of kinds ``ka`` and ``kb`` where the kinds alone decide it, else
+    None (a scale's matrix decides: :func:`compose_kind`)."""
+    la, lb = _PARTS[ka][0], _PARTS[kb][0]
+    if (ka is not K.SCALE or kb is not K.SCALE) and ((la == _DIAG and lb not in (_I, _DIAG)) or (lb == _DIAG and la not in (_I, _DIAG))):
+        return None
+    return compose_kind(ka, kb, None, None)
 
 
 class Decomposition(NamedTuple):
@@ -567,8 +577,9 @@ class Transform(Lazy):
 
 _new = object.__new__
 _set_kind, _set_to, _set_frm, _set_floats = slot_setters(Transform, "kind", "to", "frm", "_c")
-# the product of two single transforms: the kernel as one function of their 32 floats (compiled once it has run often)
-_COMPOSE = traced(_aff.compose, (16, 16))
+# the product of two single transforms: the kernel as one function of their 32 floats, compiled once it has run
+# often, and with it A @ B as one C method (xyzw._compiled_method)
+_COMPOSE = traced(_aff.compose, (16, 16), method=Composition(Transform, 16, kind_of=fixed_kind))
 
 
 def _apply_normal(m: Any, n: Any) -> Any:

@@ -1,7 +1,8 @@
-"""``A @ B`` of two single values as one compiled C method (xyzw._compiled_method)."""
+"""Operations on single values as compiled C methods (xyzw._compiled_method): the Python method's results."""
 
 from __future__ import annotations
 
+import inspect
 import json
 import os
 import pickle
@@ -13,66 +14,127 @@ import textwrap
 import numpy as np
 import pytest
 from hypothesis import given, settings
+from hypothesis import strategies as st
 
 import xyzw as xw
-from xyzw import _compiled_scalar, _value, rotation, transform
+from xyzw import _compiled_method, _compiled_scalar, _value, transform
 from xyzw._kernels import affine
 
 from .strategies import rotations, transforms
 
 if not sys.platform.startswith("linux"):
     pytest.skip("the compiled kernels are built on Linux only", allow_module_level=True)
-pytestmark = pytest.mark.skipif(shutil.which(os.environ.get("CC") or "cc") is None, reason="no C compiler")
+pytestmark = [
+    pytest.mark.skipif(shutil.which(os.environ.get("CC") or "cc") is None, reason="no C compiler"),
+    pytest.mark.skipif(not _compiled_scalar.enabled(), reason="compiled kernels turned off (XYZW_COMPILED_SCALAR=0)"),
+]
 
-TRANSFORM, ROTATION = transform._COMPOSE, rotation._COMPOSE_ONE
 
-
-def _bound(traced, *floats):
-    """The compiled method of ``traced``'s kernel in place (its kernel called until it is compiled)."""
-    for _ in range(_value.COMPILE_AFTER + 1):
-        traced.f(*floats)
-    _compiled_scalar.wait()
-    cls = traced.method.cls
-    assert type(vars(cls)["__matmul__"]).__name__ == "method_descriptor", "the compiled method was not bound"
-    return traced.method
+def _methods():
+    return [m for t in _value._traced.values() for m in t.methods]
 
 
 @pytest.fixture(scope="module")
-def compiled():
-    return _bound(TRANSFORM, *np.eye(4).ravel().tolist(), *np.eye(4).ravel().tolist()), _bound(ROTATION, 1.0, 0, 0, 0, 1.0, 0, 0, 0)
+def bound():
+    """Every compiled method in place: each kernel that has methods called until it is compiled."""
+    for t in list(_value._traced.values()):
+        if t.methods:
+            floats = [0.5] * sum(t.sig[1])
+            for _ in range(_value.COMPILE_AFTER + 1):
+                t.f(*floats)
+    _compiled_scalar.wait()
+    methods = _methods()
+    unbound = [f"{m.cls.__name__}.{m.name}" for m in methods if m.descriptor is None]
+    assert not unbound, f"not bound: {unbound}"
+    return methods
+
+
+def python(cls, name):
+    return _compiled_method.python_method(cls, name, _methods())
+
+
+FRAMES = st.sampled_from([None, "a", "b"])
+finite = st.floats(-1e3, 1e3, allow_nan=False, allow_infinity=False, width=64)
+triples = st.tuples(finite, finite, finite)
+
+
+def _tagged(values, tags):
+    return st.builds(lambda v, f: v.with_frame(f), values, tags)
+
+
+vectors = _tagged(st.builds(lambda c: xw.Vector(*c), triples), FRAMES)
+points = _tagged(st.builds(lambda c: xw.Point(*c), triples), FRAMES)
+homogeneous = st.builds(lambda c, w: xw.Homogeneous(*c, w), triples, st.sampled_from([0.0, 1.0, 2.5]))
+tagged_transforms = st.builds(lambda t, to, frm: t.with_frames(to, frm), transforms(()), FRAMES, FRAMES)
+tagged_rotations = st.builds(lambda r, to, frm: r.with_frames(to, frm), rotations(()), FRAMES, FRAMES)
+
+# (operation, self's values, the operand's values or None, the call through the operator or method)
+CASES = {
+    "Transform @ Transform": (xw.Transform, "__matmul__", tagged_transforms, tagged_transforms, lambda a, b: a @ b),
+    "Transform @ Point": (xw.Transform, "__matmul__", tagged_transforms, points, lambda a, b: a @ b),
+    "Transform @ Vector": (xw.Transform, "__matmul__", tagged_transforms, vectors, lambda a, b: a @ b),
+    "Transform @ Homogeneous": (xw.Transform, "__matmul__", tagged_transforms, homogeneous, lambda a, b: a @ b),
+    "Transform.inverse": (xw.Transform, "inverse", tagged_transforms, None, lambda a: a.inverse()),
+    "Rotation @ Rotation": (xw.Rotation, "__matmul__", tagged_rotations, tagged_rotations, lambda a, b: a @ b),
+    "Rotation @ Vector": (xw.Rotation, "__matmul__", tagged_rotations, vectors, lambda a, b: a @ b),
+    "Rotation @ Point": (xw.Rotation, "__matmul__", tagged_rotations, points, lambda a, b: a @ b),
+    "Vector + Vector": (xw.Vector, "__add__", vectors, vectors, lambda a, b: a + b),
+    "Vector + Point": (xw.Vector, "__add__", vectors, points, lambda a, b: a + b),
+    "Point + Vector": (xw.Point, "__add__", points, vectors, lambda a, b: a + b),
+    "Vector - Vector": (xw.Vector, "__sub__", vectors, vectors, lambda a, b: a - b),
+    "Point - Point": (xw.Point, "__sub__", points, points, lambda a, b: a - b),
+    "Point - Vector": (xw.Point, "__sub__", points, vectors, lambda a, b: a - b),
+    "-Vector": (xw.Vector, "__neg__", vectors, None, lambda a: -a),
+    "Vector.cross": (xw.Vector, "cross", vectors, vectors, lambda a, b: a.cross(b)),
+    "Vector.normalized": (xw.Vector, "normalized", st.one_of(vectors, st.just(xw.Vector(0.0, 0.0, 0.0))), None, lambda a: a.normalized()),
+}
+
+
+def _outcome(fn, *args):
+    try:
+        return "value", fn(*args)
+    except Exception as exc:  # the compiled method must raise what the Python one raises
+        return "error", (type(exc), str(exc))
 
 
 def _same(got, want):
-    assert type(got) is type(want)
-    assert got._c == want._c and all(np.signbit(got._c) == np.signbit(want._c))
-    assert (got.to, got.frm) == (want.to, want.frm)
-    if isinstance(want, xw.Transform):
-        assert got.kind is want.kind
+    assert got[0] == want[0], (got, want)
+    if got[0] == "error":
+        assert got[1] == want[1]
+        return
+    g, w = got[1], want[1]
+    assert type(g) is type(w)
+    assert g._c == w._c and list(np.signbit(g._c)) == list(np.signbit(w._c)), (g._c, w._c)
+    for tag in ("to", "frm", "frame", "kind"):
+        assert getattr(g, tag, None) == getattr(w, tag, None), tag
 
 
-@settings(max_examples=150, deadline=None)
-@given(a=transforms(()), b=transforms(()))
-def test_the_compiled_product_of_two_transforms_is_the_python_ones(compiled, a, b):
-    """Every pair of kinds: the same floats (bit for bit, as the kernel on Python floats gives them), the
-    same kind (a scale's matrix decides in the Python method, which the C one hands those to) and frames."""
-    method = compiled[0]
-    got, want = a @ b, method.fallback(a, b)
-    _same(got, want)
-    assert got._c == affine.compose(a._c, b._c)
-    m = got.matrix
-    assert not m.flags.writeable and np.allclose(m, a.matrix @ b.matrix, rtol=1e-12, atol=1e-9)
+@pytest.mark.parametrize("case", sorted(CASES))
+def test_each_compiled_method_gives_what_the_python_method_gives(bound, case):
+    """Values, the sign of each zero, tags and kinds, or the same error: drawn operands of every kind and
+    tagging (frames that agree, that do not, untagged), through the operator as users write it."""
+    cls, name, left, right, op = CASES[case]
+    assert type(vars(cls)[name]).__name__ == "method_descriptor"
+    original = python(cls, name)
+    assert inspect.isfunction(original)
+
+    @settings(max_examples=60, deadline=None)
+    @given(a=left, b=right if right is not None else st.none())
+    def check(a, b):
+        args = (a,) if right is None else (a, b)
+        _same(_outcome(op, *args), _outcome(original, *args))
+
+    check()
 
 
-@settings(max_examples=100, deadline=None)
-@given(a=rotations(()), b=rotations(()))
-def test_the_compiled_product_of_two_rotations_is_the_python_ones(compiled, a, b):
-    method = compiled[1]
-    got, want = a @ b, method.fallback(a, b)
-    _same(got, want)
-    assert got._c == rotation._compose(a._c, b._c)
+def test_the_compiled_product_is_the_kernels_floats(bound):
+    T = xw.Transform.from_rotation_x(0.3) @ xw.Transform.from_translation([1.0, -2.0, 0.5])
+    S = xw.Transform.from_rotation_z(-1.2)
+    assert (T @ S)._c == affine.compose(T._c, S._c) and (T @ S).kind is xw.TransformKind.RIGID
+    assert (T.inverse() @ T).allclose(xw.Transform.identity(), atol=1e-15)
 
 
-def test_frames_chain_through_the_compiled_product(compiled):
+def test_frames_chain_agree_or_hand_over(bound):
     T = xw.Transform.from_translation([1.0, 2.0, 3.0])
     R = xw.Transform.from_rotation_z(0.5)
     ab, bc = T.with_frames("a", "b"), R.with_frames("b", "c")
@@ -81,20 +143,18 @@ def test_frames_chain_through_the_compiled_product(compiled):
     assert (ab @ R.with_frames("".join(["b"]), None)).to == "a"  # an equal string that is another object
     with pytest.raises(xw.FrameMismatchError, match="the left maps from 'b' but the right maps to 'c'"):
         ab @ R.with_frames("c", "d")
-    q, r = xw.Rotation.from_rotvec([0.1, 0.2, 0.3]), xw.Rotation.from_rotvec([0.0, 0.4, 0.0])
-    assert ((q.with_frames("w", "x") @ r.with_frames("x", "y")).to, (q.with_frames("w", "x") @ r.with_frames("x", "y")).frm) == ("w", "y")
-    with pytest.raises(xw.FrameMismatchError, match="'x' != 'z'"):
-        q.with_frames("w", "x") @ r.with_frames("z", "y")
+    v, w = xw.Vector(1.0, 0.0, 0.0, frame="world"), xw.Vector(0.0, 1.0, 0.0)
+    assert (v + w).frame == "world" and (w + v).frame == "world" and v.cross(w).frame == "world"
+    with pytest.raises(xw.FrameMismatchError, match="'world' and 'body'"):
+        v + w.with_frame("body")
+    p = xw.Point(1.0, 2.0, 3.0, frame="b")
+    assert (bc.with_frames("a", "b") @ p).frame == "a"  # a tagged operand: the Python method's rule
+    assert ab.inverse().to == "b" and ab.inverse().frm == "a"
 
 
-def test_everything_else_goes_to_the_python_method(compiled):
-    """Points, homogeneous coordinates, rotations, arrays, batches and subclasses: what the Python
-    ``__matmul__`` gives, and its errors."""
+def test_everything_else_goes_to_the_replaced_method(bound):
+    """Other operand types, arrays, batches, keywords, subclasses and errors, as the Python methods give them."""
     T = xw.Transform.from_rotation_x(0.3) @ xw.Transform.from_translation([1.0, -2.0, 0.5])
-    p = xw.Point(1.0, 2.0, 3.0)
-    assert np.array_equal((T @ p).array, T.apply_points(p.array))
-    h = xw.Homogeneous(1.0, 2.0, 3.0, 0.0)
-    assert np.array_equal((T @ h).array, T.matrix @ h.array)
     r = xw.Rotation.from_rotvec([0.0, 0.0, 0.2])
     assert np.allclose((T @ r).matrix, T.matrix @ xw.Transform.from_rotation(r).matrix, atol=1e-15)
     batch = xw.Transform.from_translation(np.arange(6.0).reshape(2, 3))
@@ -103,8 +163,23 @@ def test_everything_else_goes_to_the_python_method(compiled):
         T @ np.ones(3)
     with pytest.raises(TypeError):
         T @ "not a transform"
-    v = xw.Vector(1.0, 0.0, 0.0)
-    assert np.allclose((r @ v).array, r.apply(v.array), atol=1e-15)
+    n = xw.Normal(0.0, 0.0, 1.0)
+    assert type(T @ n) is xw.Normal and type(r @ n) is xw.Normal and type(n.normalized()) is xw.Normal
+    a, b = xw.Vector(1.0, 2.0, 3.0), xw.Vector(-1.0, 0.5, 2.0)
+    assert a.cross(other=b)._c == a.cross(b)._c  # a keyword: the Python method
+    with pytest.raises(TypeError):
+        a.cross(b, b)
+    with pytest.raises(TypeError, match="Vector - Point has no meaning"):
+        a - xw.Point(0.0, 0.0, 0.0)
+    with pytest.raises(xw.DegenerateInputError, match="zero length"):
+        xw.Vector(0.0, 0.0, 0.0).normalized()
+    S = xw.Transform.from_scaling([2.0, 2.0, 2.0])
+    R = xw.Transform.from_rotation_y(0.4)
+    assert (S @ R).kind is xw.TransformKind.SIMILARITY and (xw.Transform.from_scaling([2.0, 1.0, 3.0]) @ R).kind is xw.TransformKind.AFFINE
+    assert transform.fixed_kind(xw.TransformKind.SCALE, xw.TransformKind.ROTATION) is None
+    assert S.inverse().kind is xw.TransformKind.SCALE and np.allclose(S.inverse().matrix, np.diag([0.5, 0.5, 0.5, 1.0]))
+    odd = transform.Transform._trusted(tuple(np.float64(x) for x in T._c), T.kind)  # not exact Python floats
+    assert (odd @ T)._c == affine.compose(odd._c, T._c)
 
     class Tagged(xw.Transform):
         __slots__ = ()
@@ -112,26 +187,10 @@ def test_everything_else_goes_to_the_python_method(compiled):
     sub = Tagged.__new__(Tagged)
     for name in ("_c", "kind", "to", "frm"):
         object.__setattr__(sub, name, object.__getattribute__(T, name))
-    assert type(T @ sub) is xw.Transform and (T @ sub)._c == (T @ T)._c
+    assert type(T @ sub) is xw.Transform and (T @ sub)._c == (T @ T)._c and type(sub @ T) is xw.Transform
 
 
-def test_a_scale_whose_matrix_decides_the_kind(compiled):
-    S = xw.Transform.from_scaling([2.0, 2.0, 2.0])
-    R = xw.Transform.from_rotation_y(0.4)
-    assert (S @ R).kind is xw.TransformKind.SIMILARITY and (R @ S).kind is xw.TransformKind.SIMILARITY
-    N = xw.Transform.from_scaling([2.0, 1.0, 3.0])
-    assert (N @ R).kind is xw.TransformKind.AFFINE and (S @ S).kind is xw.TransformKind.SCALE
-    assert transform.fixed_kind(xw.TransformKind.SCALE, xw.TransformKind.ROTATION) is None
-    assert transform.fixed_kind(xw.TransformKind.RIGID, xw.TransformKind.TRANSLATION) is xw.TransformKind.RIGID
-
-
-def test_floats_that_are_not_exact_python_floats_go_to_the_python_method(compiled):
-    T = xw.Transform.from_rotation_z(0.25)
-    odd = transform.Transform._trusted(tuple(np.float64(x) for x in T._c), T.kind)
-    assert (odd @ T)._c == affine.compose(odd._c, T._c) and (odd @ T).kind is T.kind
-
-
-def test_the_product_is_an_ordinary_value(compiled):
+def test_the_results_are_ordinary_values(bound):
     T = xw.Transform.from_rotation_x(0.3) @ xw.Transform.from_translation([1.0, -2.0, 0.5])
     P = T @ T
     assert P.shape == () and P.matrix.shape == (4, 4) and not P.matrix.flags.writeable
@@ -139,20 +198,32 @@ def test_the_product_is_an_ordinary_value(compiled):
     assert back._c == P._c and back.kind is P.kind
     with pytest.raises(AttributeError, match="immutable"):
         P.kind = xw.TransformKind.AFFINE  # type: ignore[misc]
-    assert np.allclose((P @ P.inverse()).matrix, np.eye(4), atol=1e-12)
+    v = xw.Vector(3.0, 0.0, 4.0) + xw.Vector(0.0, 0.0, 0.0)
+    assert np.array_equal(v.array, [3.0, 0.0, 4.0]) and v.frame is None and repr(v) == "Vector([3., 0., 4.])"
 
 
-def test_unbinding_puts_the_python_method_back(compiled):
-    method = compiled[0]
+def test_a_compiled_method_keeps_the_signature_and_docstring(bound):
+    assert str(inspect.signature(xw.Vector.cross)) == "(self, /, other)"
+    assert xw.Vector.cross.__doc__ == python(xw.Vector, "cross").__doc__
+    assert "cheapest exact rule" in xw.Transform.inverse.__doc__
+
+
+def test_unbinding_puts_the_replaced_method_back(bound):
+    (method,) = [m for m in bound if m.cls is xw.Vector and m.name == "__neg__"]
     method.unbind()
     try:
-        assert vars(xw.Transform)["__matmul__"] is method.fallback
-        T = xw.Transform.from_rotation_z(0.25)
-        assert (T @ T)._c == affine.compose(T._c, T._c)
+        assert inspect.isfunction(vars(xw.Vector)["__neg__"])
+        assert (-xw.Vector(1.0, -2.0, 0.0))._c == (-1.0, 2.0, -0.0)
     finally:
-        _compiled_scalar.promote(_python_function(TRANSFORM), TRANSFORM.install, method)
+        (traced,) = [t for t in _value._traced.values() if method in t.methods]
+        _compiled_scalar.promote(_python_function(traced), traced.install, traced._glue)
         _compiled_scalar.wait()
-    assert type(vars(xw.Transform)["__matmul__"]).__name__ == "method_descriptor"
+    assert vars(xw.Vector)["__neg__"] is method.descriptor
+
+
+def test_a_method_rule_is_checked():
+    with pytest.raises(ValueError, match="`frames`"):
+        _compiled_method.Method(xw.Vector, "__add__", xw.Vector, xw.Vector, frames="sideways")
 
 
 def _python_function(traced):
@@ -166,11 +237,11 @@ _SCRIPT = textwrap.dedent(
     """
     import json, sys
     import xyzw as xw
+    from xyzw import _compiled_scalar
     T = xw.Transform.from_rotation_z(0.25)
     kinds = []
     for _ in range(int(sys.argv[1])):
         T @ T
-        from xyzw import _compiled_scalar
         _compiled_scalar.wait()
         kinds.append(type(vars(xw.Transform)["__matmul__"]).__name__)
     print(json.dumps(kinds))
@@ -185,7 +256,7 @@ def _run(cache, calls, **env):
     return json.loads(done.stdout)
 
 
-def test_the_method_is_bound_with_the_compiled_kernel_and_not_when_that_is_off(tmp_path):
+def test_a_method_is_bound_with_its_compiled_kernel_and_not_when_that_is_off(tmp_path):
     assert _run(tmp_path, 4) == ["function", "function", "method_descriptor", "method_descriptor"]
     assert _run(tmp_path, 4) == ["function", "function", "method_descriptor", "method_descriptor"]  # loaded
     assert set(_run(tmp_path / "off", 4, XYZW_COMPILED_SCALAR="0")) == {"function"}

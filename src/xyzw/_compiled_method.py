@@ -1,99 +1,36 @@
-"""The product of two single values as a compiled method: ``A @ B`` without Python in between.
+"""Operations on single values as compiled methods: ``A @ B``, ``a + b``, ``v.cross(w)`` without Python between.
 
 For one pair of single transforms the arithmetic of ``A @ B`` (36 products)
 is the smallest part of its cost: Python's call of ``__matmul__``, the frame
 check, the kernel's call with 32 floats, the composed kind and a new
 immutable value with its slots took 0.9 µs where ``np.dot`` of two 4x4
-arrays takes 0.4. A :class:`Composition` is compiled into the module of the
+arrays takes 0.4. A :class:`Method` is compiled into the module of its
 kernel's compiled function (:mod:`xyzw._compiled_scalar`, whose ``compute``
-it calls, so the formula is still the kernel's, traced once) as the type's
-``__matmul__``: a C method that reads both values' floats from their slots,
-checks that their frames chain, looks up the kind of the product, runs the
-kernel and fills the slots of the new value (0.2 µs).
+it calls, so the formula is still the kernel's, traced once) as a C method
+of the type: it reads the values' floats from their slots, checks their
+frame tags and kinds by the method's rule, runs the kernel and fills the
+slots of the new value (0.2 µs for ``A @ B``).
 
-Anything else it hands, unchanged, to the Python ``__matmul__`` it replaces:
-an operand of another type (a point, an array, a subclass), a batch, frames
-that do not chain (which the Python method reports), a kind that a scale's
-matrix decides. It is bound when the kernel's compiled function is put in
-place, after :data:`xyzw._value.COMPILE_AFTER` products, and only there.
+Anything else it hands, unchanged, to the method it replaced (the Python one,
+or another compiled one for another operand type): an operand of another
+type (a subclass included), keyword arguments, a batch, floats that are not
+exact Python floats, tags or kinds outside its rule (the Python method
+decides, and raises its errors). It is bound when the kernel's compiled
+function is put in place, after :data:`xyzw._value.COMPILE_AFTER` calls.
 """
 
 from __future__ import annotations
 
+import json
 from typing import Any
 
-_GLUE = r"""
+_COMMON = r"""
 #include <structmember.h>
-
-static PyTypeObject *cls;
-static PyObject *fallback, *kind_of;
-static Py_ssize_t at_c, at_to, at_frm, at_kind;
 #define SLOT(o, at) (*(PyObject **)((char *)(o) + (at)))
-#define NOT_MINE Py_NotImplemented  /* borrowed: "the Python method decides" (never a product) */
+#define NOT_MINE Py_NotImplemented  /* borrowed: "the replaced method decides" (never a result here) */
 #define KINDS 128
-static PyObject *kinds[KINDS][3];  /* (kind of a, kind of b, kind of a @ b), by identity */
-static int n_kinds;
 
-static PyObject *kind_of_product(PyObject *self, PyObject *other) {
-    PyObject *ka = SLOT(self, at_kind), *kb = SLOT(other, at_kind);
-    if (ka == NULL || kb == NULL) return NOT_MINE;
-    for (int i = 0; i < n_kinds; i++)
-        if (kinds[i][0] == ka && kinds[i][1] == kb) return kinds[i][2];
-    PyObject *pair[2] = {ka, kb};
-    PyObject *k = PyObject_Vectorcall(kind_of, pair, 2, NULL);
-    if (k == NULL) return NULL;
-    if (k == Py_None || n_kinds == KINDS) { Py_DECREF(k); return NOT_MINE; }  /* a scale's matrix decides */
-    Py_INCREF(ka); Py_INCREF(kb);
-    kinds[n_kinds][0] = ka; kinds[n_kinds][1] = kb; kinds[n_kinds][2] = k;  /* the table keeps k's reference */
-    n_kinds++;
-    return k;
-}
-
-static PyObject *composed(PyObject *self, PyObject *other) {
-    if (Py_TYPE(self) != cls || Py_TYPE(other) != cls) return NOT_MINE;
-    PyObject *c = SLOT(self, at_c), *d = SLOT(other, at_c);
-    if (c == NULL || d == NULL || !PyTuple_CheckExact(c) || !PyTuple_CheckExact(d)) return NOT_MINE;  /* a batch */
-    if (PyTuple_GET_SIZE(c) != WIDTH || PyTuple_GET_SIZE(d) != WIDTH) return NOT_MINE;
-    PyObject *to = SLOT(self, at_to), *frm = SLOT(other, at_frm), *inner = SLOT(self, at_frm), *outer = SLOT(other, at_to);
-    if (to == NULL || frm == NULL || inner == NULL || outer == NULL) return NOT_MINE;
-    if (inner != outer && inner != Py_None && outer != Py_None) {
-        int same = PyObject_RichCompareBool(inner, outer, Py_EQ);
-        if (same < 0) PyErr_Clear();
-        if (same != 1) return NOT_MINE;
-    }
-    PyObject *k = NULL;
-    if (KIND) {
-        k = kind_of_product(self, other);
-        if (k == NULL || k == NOT_MINE) return k;
-    }
-    double x[2 * WIDTH];
-    for (Py_ssize_t i = 0; i < WIDTH; i++) {
-        PyObject *u = PyTuple_GET_ITEM(c, i), *v = PyTuple_GET_ITEM(d, i);
-        if (!PyFloat_CheckExact(u) || !PyFloat_CheckExact(v)) return NOT_MINE;
-        x[i] = PyFloat_AS_DOUBLE(u);
-        x[WIDTH + i] = PyFloat_AS_DOUBLE(v);
-    }
-    PyObject *out = compute(x);
-    if (out == NULL) return NULL;
-    PyObject *obj = cls->tp_alloc(cls, 0);
-    if (obj == NULL) { Py_DECREF(out); return NULL; }
-    SLOT(obj, at_c) = out;
-    Py_INCREF(to); SLOT(obj, at_to) = to;
-    Py_INCREF(frm); SLOT(obj, at_frm) = frm;
-    if (KIND) { Py_INCREF(k); SLOT(obj, at_kind) = k; }
-    return obj;
-}
-
-static PyObject *matmul(PyObject *self, PyObject *other) {
-    PyObject *r = composed(self, other);
-    if (r != NOT_MINE) return r;
-    PyObject *pair[2] = {self, other};
-    return PyObject_Vectorcall(fallback, pair, 2, NULL);
-}
-
-static PyMethodDef matmul_method = {"__matmul__", (PyCFunction)matmul, METH_O, "Return self@value."};
-
-static int offset(PyObject *descr, Py_ssize_t *at) {
+static int slot_offset(PyObject *descr, Py_ssize_t *at) {
     if (!Py_IS_TYPE(descr, &PyMemberDescr_Type) || ((PyMemberDescrObject *)descr)->d_member->type != T_OBJECT_EX) {
         PyErr_SetString(PyExc_TypeError, "expected the descriptor of a slot");
         return -1;
@@ -102,50 +39,284 @@ static int offset(PyObject *descr, Py_ssize_t *at) {
     return 0;
 }
 
-/* bind(cls, fallback, kind_of, slot _c, slot to, slot frm, slot kind): the method descriptor for cls */
-static PyObject *bind(PyObject *module, PyObject *const *args, Py_ssize_t nargs) {
-    (void)module;
-    if (nargs != 7 || !PyType_Check(args[0])) {
-        PyErr_SetString(PyExc_TypeError, "bind(cls, fallback, kind_of, _c, to, frm, kind)");
-        return NULL;
+/* a and b agree: equal, or either untagged (None) */
+static int agree(PyObject *a, PyObject *b) {
+    if (a == b || a == Py_None || b == Py_None) return 1;
+    int same = PyObject_RichCompareBool(a, b, Py_EQ);
+    if (same < 0) PyErr_Clear();
+    return same == 1;
+}
+
+/* the floats of one single value (an exact tuple of `width` exact floats) into x, else 0 */
+static int floats(PyObject *c, Py_ssize_t width, double *x) {
+    if (c == NULL || !PyTuple_CheckExact(c) || PyTuple_GET_SIZE(c) != width) return 0;
+    for (Py_ssize_t i = 0; i < width; i++) {
+        PyObject *u = PyTuple_GET_ITEM(c, i);
+        if (!PyFloat_CheckExact(u)) return 0;
+        x[i] = PyFloat_AS_DOUBLE(u);
     }
-    if (offset(args[3], &at_c) < 0 || offset(args[4], &at_to) < 0 || offset(args[5], &at_frm) < 0) return NULL;
-    if (KIND && offset(args[6], &at_kind) < 0) return NULL;
-    Py_INCREF(args[0]); Py_XSETREF(cls, (PyTypeObject *)args[0]);
-    Py_INCREF(args[1]); Py_XSETREF(fallback, args[1]);
-    Py_INCREF(args[2]); Py_XSETREF(kind_of, args[2]);
-    return PyDescr_NewMethod(cls, &matmul_method);
+    return 1;
+}
+
+/* the replaced method, called as it would have been */
+static PyObject *hand_over(PyObject *fallback, PyObject *self, PyObject *const *args, Py_ssize_t nargs, PyObject *kwnames) {
+    Py_ssize_t total = nargs + (kwnames == NULL ? 0 : PyTuple_GET_SIZE(kwnames));
+    PyObject *small[9], **all = small;
+    if (total >= 9 && (all = PyMem_Malloc((size_t)(total + 1) * sizeof(PyObject *))) == NULL) return PyErr_NoMemory();
+    all[0] = self;
+    for (Py_ssize_t i = 0; i < total; i++) all[i + 1] = args[i];
+    PyObject *r = PyObject_Vectorcall(fallback, all, (size_t)(nargs + 1), kwnames);
+    if (all != small) PyMem_Free(all);
+    return r;
 }
 """
 
+# tag rules: the slots each operand must have untagged or agreeing, and where the result's tags come from
+FRAMES = ("chain", "join", "untagged", "none", "keep", "swap")
 
-class Composition:
-    """``__matmul__`` of ``cls`` (a :class:`xyzw._value.Lazy` type tagged ``to``/``frm``) compiled with the
-    kernel of its product, whose operands and result are single values of ``width`` floats:
-    ``(a @ b)._c = kernel(a._c, b._c)``, ``(a @ b).to = a.to``, ``(a @ b).frm = b.frm`` where
-    ``a.frm`` and ``b.to`` chain (equal, or either None), and, where ``kind_of`` is given, ``(a @ b).kind
-    = kind_of(a.kind, b.kind)`` (None: the Python method decides).
 
-    The Python ``__matmul__`` of ``cls`` is kept as the fallback when this is made.
+class Method:
+    """The method ``name`` of ``cls`` on single values, compiled with the kernel it runs.
+
+    ``self`` (of exactly ``cls``) and ``other`` (of exactly ``other``; None: a method of ``self`` alone)
+    give the kernel their floats, and the result is a new ``result`` whose ``_c`` is the kernel's tuple.
+    Its tags follow ``frames``:
+
+    - ``"chain"`` (maps ``to``/``frm``): ``self.frm`` and ``other.to`` agree (equal, or either None);
+      the result maps ``other.frm`` to ``self.to``;
+    - ``"join"`` (``frame``): the two frames agree; the result's is the one that is set;
+    - ``"untagged"``: every tag of ``self`` and ``other`` is None, and so is the result's ``frame``;
+    - ``"none"``: the result has no tags, and the operands' are not read;
+    - ``"keep"``: the result's ``frame`` is ``self.frame``; ``"swap"``: it maps ``self.to`` to ``self.frm``.
+
+    ``kind_of`` (a function of two kinds: the kind of the product, or None where the kinds do not decide
+    it) gives the result's ``kind`` from a table kept by the pair; ``kinds`` (a tuple) takes ``self``
+    only when its ``kind`` is one of them, and the result keeps it. ``nonzero``: ``self`` is taken only
+    when one of its floats is not zero. Anything outside these goes to the method replaced.
     """
 
-    def __init__(self, cls: type, width: int, kind_of: Any = None) -> None:
-        self.cls = cls
-        self.width = width
-        self.kind_of = kind_of
-        self.fallback = vars(cls)["__matmul__"]
+    def __init__(
+        self,
+        cls: type,
+        name: str,
+        result: type,
+        other: type | None = None,
+        *,
+        frames: str = "none",
+        kind_of: Any = None,
+        kinds: tuple[Any, ...] = (),
+        nonzero: bool = False,
+    ) -> None:
+        if frames not in FRAMES:
+            raise ValueError(f"Expected `frames` to be one of {FRAMES}, got {frames!r}")
+        self.cls, self.name, self.result, self.other = cls, name, result, other
+        self.frames, self.kind_of, self.kinds, self.nonzero = frames, kind_of, kinds, nonzero
+        self.fallback: Any = None  # the method replaced, while this one is bound
+        self.descriptor: Any = None  # this one, bound
 
-    def glue(self) -> tuple[str, str]:
-        """The C code and the method-table entry that :func:`xyzw._compiled_scalar.source` adds."""
-        code = f"#define WIDTH {self.width}\n#define KIND {int(self.kind_of is not None)}\n{_GLUE}"
-        return code, '{"bind", (PyCFunction)(void (*)(void))bind, METH_FASTCALL, NULL}, '
+    # --- the C code ----------------------------------------------------------------------------
+    def _slots(self) -> list[tuple[str, str]]:
+        """(operand, slot) of every slot the C code reads or fills, in the order ``bind`` passes them."""
+        s = [("self", "_c"), ("result", "_c")] + ([("other", "_c")] if self.other is not None else [])
+        tags = {
+            "chain": [("self", "to"), ("self", "frm"), ("other", "to"), ("other", "frm"), ("result", "to"), ("result", "frm")],
+            "join": [("self", "frame"), ("other", "frame"), ("result", "frame")],
+            "untagged": [
+                *self._tags_of("self", self.cls),
+                *(self._tags_of("other", self.other) if self.other else []),
+                ("result", "frame"),
+            ],
+            "none": [],
+            "keep": [("self", "frame"), ("result", "frame")],
+            "swap": [("self", "to"), ("self", "frm"), ("result", "to"), ("result", "frm")],
+        }[self.frames]
+        kind = [("self", "kind"), ("result", "kind")] + ([("other", "kind")] if self.kind_of is not None else [])
+        return s + tags + (kind if self.kind_of is not None or self.kinds else [])
 
-    def bind(self, module: Any) -> None:
-        """Put the compiled method of ``module`` (built from :meth:`glue`) in place of the Python one."""
-        cls = self.cls
-        slots = [getattr(cls, name) if name != "kind" or self.kind_of is not None else None for name in ("_c", "to", "frm", "kind")]
-        type.__setattr__(cls, "__matmul__", module.bind(cls, self.fallback, self.kind_of, *slots))
+    @staticmethod
+    def _tags_of(role: str, cls: Any) -> list[tuple[str, str]]:
+        return [(role, name) for name in ("to", "frm", "frame") if hasattr(cls, name)]
+
+    def glue(self, i: int, widths: tuple[int, ...]) -> tuple[str, str]:
+        """The C code of this method as the ``i``-th of its kernel's module (``widths``: the kernel's
+        inputs), and its entry of the module's method table (``bind_<i>``)."""
+        p = f"m{i}_"
+        slots = self._slots()
+        at = {s: f"{p}at[{j}]" for j, s in enumerate(slots)}
+
+        def slot(role: str, name: str) -> str:
+            return f"SLOT({role}, {at[role, name]})"
+
+        binary = self.other is not None
+        w1 = widths[0]
+        w2 = widths[1] if binary else 0
+        lines = [f"    if (Py_TYPE(self) != {p}cls) return NOT_MINE;"]
+        if binary:
+            lines.append(f"    if (Py_TYPE(other) != {p}other) return NOT_MINE;")
+        lines.append(f"    double x[{w1 + w2}];")
+        lines.append(f"    if (!floats({slot('self', '_c')}, {w1}, x)) return NOT_MINE;")
+        if binary:
+            lines.append(f"    if (!floats({slot('other', '_c')}, {w2}, x + {w1})) return NOT_MINE;")
+        sets: list[tuple[str, str]] = []  # (result slot, borrowed reference to store)
+        fetch = {s: f"{s[0][0]}_{s[1]}" for s in slots if s[0] != "result" and s[1] != "_c"}
+        for (role, name), var in fetch.items():
+            lines.append(f"    PyObject *{var} = {slot(role, name)};")
+            lines.append(f"    if ({var} == NULL) return NOT_MINE;")
+        if self.frames == "chain":
+            lines.append("    if (!agree(s_frm, o_to)) return NOT_MINE;")
+            sets += [("to", "s_to"), ("frm", "o_frm")]
+        elif self.frames == "join":
+            lines.append("    if (!agree(s_frame, o_frame)) return NOT_MINE;")
+            sets.append(("frame", "(s_frame != Py_None ? s_frame : o_frame)"))
+        elif self.frames == "untagged":
+            for (_role, name), var in fetch.items():
+                if name in ("to", "frm", "frame"):
+                    lines.append(f"    if ({var} != Py_None) return NOT_MINE;")
+            sets.append(("frame", "Py_None"))
+        elif self.frames == "keep":
+            sets.append(("frame", "s_frame"))
+        elif self.frames == "swap":
+            sets += [("to", "s_frm"), ("frm", "s_to")]
+        if self.kind_of is not None:
+            lines.append(f"    PyObject *k = {p}kind(s_kind, o_kind);")
+            lines.append("    if (k == NULL || k == NOT_MINE) return k;")
+            sets.append(("kind", "k"))
+        elif self.kinds:
+            tests = " && ".join(f"s_kind != PyTuple_GET_ITEM({p}kinds, {j})" for j in range(len(self.kinds)))
+            lines.append(f"    if ({tests}) return NOT_MINE;")
+            sets.append(("kind", "s_kind"))
+        if self.nonzero:
+            lines.append(f"    if ({' && '.join(f'x[{j}] == 0.0' for j in range(w1))}) return NOT_MINE;")
+        lines += [
+            "    PyObject *out = compute(x);",
+            "    if (out == NULL) return NULL;",
+            f"    PyObject *obj = {p}result->tp_alloc({p}result, 0);",
+            "    if (obj == NULL) { Py_DECREF(out); return NULL; }",
+            f"    SLOT(obj, {at['result', '_c']}) = out;",
+        ]
+        for name, ref in sets:
+            lines += [f"    Py_INCREF({ref});", f"    SLOT(obj, {at['result', name]}) = {ref};"]
+        lines.append("    return obj;")
+        nargs = 1 if binary else 0
+        kind_table = ""
+        if self.kind_of is not None:
+            kind_table = f"""
+static PyObject *{p}table[KINDS][3];  /* (kind of self, kind of other, kind of the result), by identity */
+static int {p}n;
+
+static PyObject *{p}kind(PyObject *ka, PyObject *kb) {{
+    for (int i = 0; i < {p}n; i++)
+        if ({p}table[i][0] == ka && {p}table[i][1] == kb) return {p}table[i][2];
+    PyObject *pair[2] = {{ka, kb}};
+    PyObject *k = PyObject_Vectorcall({p}kind_of, pair, 2, NULL);
+    if (k == NULL) return NULL;
+    if (k == Py_None || {p}n == KINDS) {{ Py_DECREF(k); return NOT_MINE; }}  /* the kinds do not decide it */
+    Py_INCREF(ka); Py_INCREF(kb);
+    {p}table[{p}n][0] = ka; {p}table[{p}n][1] = kb; {p}table[{p}n][2] = k;  /* the table keeps k */
+    {p}n++;
+    return k;
+}}
+"""
+        doc = self._doc()
+        body = "\n".join(lines)
+        n_slots = len(slots)
+        code = f"""
+static PyTypeObject *{p}cls, *{p}other, *{p}result;
+static PyObject *{p}fallback, *{p}kind_of, *{p}kinds;
+static Py_ssize_t {p}at[{n_slots}];
+{kind_table}
+static PyObject *{p}fast(PyObject *self, PyObject *other) {{
+    (void)other;
+{body}
+}}
+
+static PyObject *{p}method(PyObject *self, PyObject *const *args, Py_ssize_t nargs, PyObject *kwnames) {{
+    if (nargs == {nargs} && kwnames == NULL) {{
+        PyObject *r = {p}fast(self, {"args[0]" if binary else "NULL"});
+        if (r != NOT_MINE) return r;
+    }}
+    return hand_over({p}fallback, self, args, nargs, kwnames);
+}}
+
+static PyMethodDef {p}def = {{"{self.name}", (PyCFunction)(void (*)(void)){p}method, METH_FASTCALL | METH_KEYWORDS, {doc}}};
+
+/* bind_{i}(cls, other, result, fallback, kind_of, kinds, *slot descriptors): the method descriptor */
+static PyObject *bind_{i}(PyObject *module, PyObject *const *args, Py_ssize_t nargs) {{
+    (void)module;
+    if (nargs != 6 + {n_slots} || !PyType_Check(args[0]) || !PyType_Check(args[2]) || !PyTuple_Check(args[5])) {{
+        PyErr_SetString(PyExc_TypeError, "bind_{i}(cls, other, result, fallback, kind_of, kinds, *slots)");
+        return NULL;
+    }}
+    if (PyTuple_GET_SIZE(args[5]) != {len(self.kinds)}) {{
+        PyErr_SetString(PyExc_TypeError, "bind_{i}: expected {len(self.kinds)} kinds");
+        return NULL;
+    }}
+    for (Py_ssize_t j = 0; j < {n_slots}; j++)
+        if (slot_offset(args[6 + j], &{p}at[j]) < 0) return NULL;
+    for (int j = 0; j < 6; j++) Py_INCREF(args[j]);
+    Py_XSETREF({p}cls, (PyTypeObject *)args[0]);
+    Py_XSETREF({p}other, (PyTypeObject *)args[1]);  /* None for a method of self alone: never a type */
+    Py_XSETREF({p}result, (PyTypeObject *)args[2]);
+    Py_XSETREF({p}fallback, args[3]);
+    Py_XSETREF({p}kind_of, args[4]);
+    Py_XSETREF({p}kinds, args[5]);
+    return PyDescr_NewMethod({p}cls, &{p}def);
+}}
+"""
+        return code, f'{{"bind_{i}", (PyCFunction)(void (*)(void))bind_{i}, METH_FASTCALL, NULL}}, '
+
+    def _doc(self) -> str:
+        """The C string of the replaced method's docstring, with its signature first (for ``inspect``)."""
+        fallback = _found(self.cls, self.name)
+        code = getattr(fallback, "__code__", None)
+        params = list(code.co_varnames[1 : code.co_argcount]) if code is not None else (["other"] if self.other is not None else [])
+        text = f"{self.name}($self{''.join(', ' + x for x in params)})\n--\n\n{getattr(fallback, '__doc__', None) or ''}"
+        return json.dumps(text, ensure_ascii=False)
+
+    # --- binding -------------------------------------------------------------------------------
+    def bind(self, module: Any, i: int) -> None:
+        """Put the compiled method ``i`` of ``module`` (built with :meth:`glue`) in place of the current one."""
+        if self.fallback is not None:
+            return  # bound already (its fallback would be itself)
+        fallback = _found(self.cls, self.name)
+        roles = {"self": self.cls, "other": self.other, "result": self.result}
+        slots = [getattr(roles[role], name) for role, name in self._slots()]
+        descriptor = getattr(module, f"bind_{i}")(self.cls, self.other, self.result, fallback, self.kind_of, tuple(self.kinds), *slots)
+        self.fallback, self.descriptor = fallback, descriptor
+        type.__setattr__(self.cls, self.name, descriptor)
 
     def unbind(self) -> None:
-        """The Python method back in place (tests compare the two)."""
-        type.__setattr__(self.cls, "__matmul__", self.fallback)
+        """The method replaced back in place (tests compare the two)."""
+        if self.fallback is not None:
+            type.__setattr__(self.cls, self.name, self.fallback)
+            self.fallback = self.descriptor = None
+
+
+def _found(cls: type, name: str) -> Any:
+    """``cls``'s attribute ``name`` as stored (a function, not a bound method), from its class or a base."""
+    for klass in cls.__mro__:
+        if name in vars(klass):
+            return vars(klass)[name]
+    raise AttributeError(f"{cls.__name__} has no method {name!r}")
+
+
+def python_method(cls: type, name: str, methods: list[Method]) -> Any:
+    """The Python method ``name`` of ``cls`` behind the compiled ones of ``methods`` bound over it."""
+    current = _found(cls, name)
+    by_descriptor = {id(m.descriptor): m for m in methods if m.descriptor is not None}
+    while id(current) in by_descriptor:
+        current = by_descriptor[id(current)].fallback
+    return current
+
+
+def glue(methods: list[Method], widths: tuple[int, ...]) -> tuple[str, str]:
+    """The C code and method-table entries of ``methods`` of one kernel (:func:`xyzw._compiled_scalar.source`)."""
+    if not methods:
+        return "", ""
+    parts = [m.glue(i, widths) for i, m in enumerate(methods)]
+    return _COMMON + "".join(c for c, _ in parts), "".join(e for _, e in parts)
+
+
+def bind(methods: list[Method], module: Any) -> None:
+    for i, m in enumerate(methods):
+        m.bind(module, i)

@@ -190,16 +190,17 @@ def wait() -> None:
         t.join()
 
 
-def promote(py: Any, install: Any, method: Any = None) -> None:
+def promote(py: Any, install: Any, glue: Any = None) -> None:
     """The traced function ``py`` has run :data:`xyzw._value.COMPILE_AFTER` times: ``install`` its compiled module
     when one was built before (in this process or another), else start the build, whose module ``install``
-    puts in place when it is ready. ``method`` (a :class:`xyzw._compiled_method.Composition`, or None) adds
-    its C code to the module. Nothing happens where nothing can be compiled."""
+    puts in place when it is ready. ``glue()`` (or None) gives the C code and method-table entries of the
+    compiled methods that run the kernel too (:mod:`xyzw._compiled_method`). Nothing happens where nothing
+    can be compiled."""
     if not enabled():
         return
     try:
         lines, booleans, args, refs, single = py.xyzw_program
-        module, src = named_source(lines, booleans, args, refs, single, method.glue() if method is not None else ("", ""))
+        module, src = named_source(lines, booleans, args, refs, single, glue() if glue is not None else ("", ""))
         mod = loaded(module)
     except Exception:  # code this layer cannot write as C: the traced function serves (it gives the same numbers)
         return

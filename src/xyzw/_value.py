@@ -167,6 +167,20 @@ def _is_array(p: Any) -> bool:
     return isinstance(p, (_NDARRAY, np.generic)) or hasattr(p, "shape")
 
 
+def apply_traced(t: Any, *values: Any, **kw: Any) -> Any:
+    """:func:`apply` of the kernel of ``t`` (a :class:`Traced`), whose ``f`` takes single values' floats: it
+    counts them, so the kernel and the methods that run it are compiled once they run often."""
+    if len(values) == 1:
+        c = values[0]._c
+        if c is not None:
+            return t.f(*c)
+    else:
+        c, d = values[0]._c, values[1]._c
+        if c is not None and d is not None:
+            return t.f(*c, *d)
+    return apply(t.sig[0], *values, **kw)
+
+
 def apply_array(kernel: Any, value: Any, shape: tuple[int, ...]) -> Any:
     """``kernel`` on one value, as a read-only array ``(*value.shape, *shape)``: :func:`apply` without its
     keyword handling, for the single-value results that are arrays (a rotation's matrix)."""
@@ -350,23 +364,30 @@ class Traced:
 
     The kernel is traced on the first call (:func:`xyzw._fused.scalar_function`) into one plain-Python
     function, which :mod:`xyzw._compiled_scalar` replaces by the compiled one once that is ready; a kernel
-    that does not trace is called as it is. ``method`` (a :class:`xyzw._compiled_method.Composition`) is
-    compiled with it and put in place then too.
+    that does not trace is called as it is. ``methods`` (:class:`xyzw._compiled_method.Method`, the
+    methods of single values that run this kernel) are compiled with it and put in place then too.
     """
 
-    __slots__ = ("f", "method", "sig")
+    __slots__ = ("f", "methods", "sig")
 
-    def __init__(self, kernel: Any, widths: tuple[int, ...], static: dict[str, Any], dyn: tuple[str, ...], method: Any = None) -> None:
+    def __init__(self, kernel: Any, widths: tuple[int, ...], static: dict[str, Any], dyn: tuple[str, ...]) -> None:
         self.sig = (kernel, widths, static, dyn)
-        self.method = method
+        self.methods: list[Any] = []
         self.f: Any = self._first
 
     def install(self, module: Any) -> None:
-        """Take the compiled module's function (and bind its method, where this kernel has one)."""
+        """Take the compiled module's function (and bind its methods)."""
         self.f = module.f
-        if self.method is not None:
-            with contextlib.suppress(Exception):  # a type whose slots the C code cannot reach: its Python method stays
-                self.method.bind(module)
+        if self.methods:
+            from . import _compiled_method
+
+            with contextlib.suppress(Exception):  # a type whose slots the C code cannot reach: its Python methods stay
+                _compiled_method.bind(self.methods, module)
+
+    def _glue(self) -> tuple[str, str]:
+        from . import _compiled_method
+
+        return _compiled_method.glue(self.methods, self.sig[1])
 
     def _first(self, *xs: Any) -> Any:
         from ._fused import scalar_function
@@ -389,7 +410,7 @@ class Traced:
                 from . import _compiled_scalar
 
                 self.f = py
-                _compiled_scalar.promote(py, self.install, self.method)
+                _compiled_scalar.promote(py, self.install, self._glue if self.methods else None)
             return py(*xs)
 
         return counting
@@ -416,14 +437,15 @@ def traced(
     parameters ``static`` fixed and those named ``dyn`` given as floats after the inputs' components, as one
     function of all those floats (:class:`Traced`): the same numbers, without the dispatch of each
     operation, and compiled once it has been called often where a C compiler is at hand. One per
-    signature (which must be hashable); ``method`` is compiled with it (:class:`Traced`)."""
+    signature (which must be hashable); ``method`` (a :class:`xyzw._compiled_method.Method` that runs the
+    kernel) is compiled with it (:class:`Traced`)."""
     static = static or {}
     key = (kernel, widths, tuple(static.items()), dyn)
     t = _traced.get(key)
     if t is None:
         t = _traced.setdefault(key, Traced(kernel, widths, static, dyn))
-    if method is not None:
-        t.method = method
+    if method is not None and method not in t.methods:
+        t.methods.append(method)
     return t
 
 

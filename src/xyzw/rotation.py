@@ -16,7 +16,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from . import _checks, _fused, _lift, linalg
-from ._compiled_method import Composition
+from ._compiled_method import Method
 from ._kernels import mat as _mat
 from ._kernels import num
 from ._kernels import quat as _q
@@ -352,8 +352,9 @@ class Rotation(Lazy):
             if other.frame is not None and self.frm is not None and other.frame != self.frm:
                 raise FrameMismatchError(f"cannot apply R_{self.to}_{self.frm} to a {type(other).__name__} in frame {other.frame!r}")
             frame = self.to if (other.frame is not None or self.frm is not None) else None
-            if self._c is not None and other._c is not None:
-                return type(other)._trusted(apply(_q.rotate, self, other), frame)
+            c, d = self._c, other._c
+            if c is not None and d is not None:
+                return type(other)._trusted(_ROTATE_ONE.f(*c, *d), frame)
             return type(other)._trusted(self._rotate(other.array), frame)
         from .transform import Transform
 
@@ -576,9 +577,14 @@ def _compose(a: Any, b: Any) -> Any:
     return _q.renormalize(_q.mul(a, b))
 
 
-# the product of two single rotations, compiled once it has run often, and with it R @ S as one C method
+# the product of two single rotations, compiled once it has run often, and with it R @ S as a C method
 # (xyzw._compiled_method)
-_COMPOSE_ONE = traced(_compose, (4, 4), method=Composition(Rotation, 4))
+_COMPOSE_ONE = traced(_compose, (4, 4), method=Method(Rotation, "__matmul__", Rotation, Rotation, frames="chain"))
+# one rotation applied to one vector or point, and R @ v as a C method for untagged operands
+_ROTATE_ONE = traced(_q.rotate, (4, 3))
+for _cls in (Vector, Point):
+    traced(_q.rotate, (4, 3), method=Method(Rotation, "__matmul__", _cls, _cls, frames="untagged"))
+del _cls
 
 
 def _normalize_xyzw(q: Any, tol: float) -> Any:

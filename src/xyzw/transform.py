@@ -22,11 +22,11 @@ from typing import Any, NamedTuple
 import numpy as np
 
 from . import _checks, _lift, linalg
-from ._compiled_method import Composition
+from ._compiled_method import Method
 from ._kernels import affine as _aff
 from ._kernels import mat as _mat
 from ._kernels import num
-from ._value import Lazy, apply, array_repr, call, call_checking, readonly, slot_setters, traced, wider
+from ._value import Lazy, apply, apply_traced, array_repr, call, call_checking, readonly, slot_setters, traced, wider
 from .errors import FrameMismatchError, NotARotationError, ShapeError, SingularMatrixError, XyzwError, format_indices
 from .rotation import Rotation
 from .vector import Homogeneous, Normal, Point, Vector, plain3
@@ -402,7 +402,7 @@ class Transform(Lazy):
         if isinstance(other, Homogeneous):
             c, d = self._c, other._c
             if c is not None and d is not None:  # the kernel straight on the floats (apply's own first branch)
-                return Homogeneous._trusted(_aff.apply_homogeneous(c, d))
+                return Homogeneous._trusted(_APPLY_HOMOGENEOUS.f(*c, *d))
             return Homogeneous._trusted(self._apply_h(other.array))
         if isinstance(other, Rotation):
             other = Transform.from_rotation(other).with_frames(other.to, other.frm)
@@ -455,7 +455,7 @@ class Transform(Lazy):
     def _apply_to(self, kernel: Any, value: Any) -> Any:
         """``kernel`` on this transform and a Point or Vector: components for single values, else an array."""
         if self._c is not None and value._c is not None:
-            return apply(kernel, self, value)
+            return _APPLY_TO[kernel].f(*self._c, *value._c)
         return self._apply(kernel, value.array)
 
     def _apply(self, kernel: Any, a: Any, unchecked: str | None = None) -> Any:
@@ -519,7 +519,7 @@ class Transform(Lazy):
                     raise SingularMatrixError(f"cannot invert a scale with a zero factor at batch index {format_indices(zero)}")
             out = rule(_aff.inverse_scale)
         elif k in (K.ROTATION, K.RIGID, K.ORTHOGONAL):
-            out = rule(_aff.inverse_orthogonal)
+            out = apply_traced(_INVERSE_ORTHOGONAL, self, matrix=(True,), trailing=(4, 4))
         elif k is K.SIMILARITY:
             out = rule(_aff.inverse_similarity)
         else:
@@ -579,7 +579,16 @@ _new = object.__new__
 _set_kind, _set_to, _set_frm, _set_floats = slot_setters(Transform, "kind", "to", "frm", "_c")
 # the product of two single transforms: the kernel as one function of their 32 floats, compiled once it has run
 # often, and with it A @ B as one C method (xyzw._compiled_method)
-_COMPOSE = traced(_aff.compose, (16, 16), method=Composition(Transform, 16, kind_of=fixed_kind))
+_COMPOSE = traced(_aff.compose, (16, 16), method=Method(Transform, "__matmul__", Transform, Transform, frames="chain", kind_of=fixed_kind))
+# and the other single-value operations that run often, with their C methods for the plainest operands
+_APPLY_TO = {
+    kernel: traced(kernel, (16, 3), method=Method(Transform, "__matmul__", cls, cls, frames="untagged"))
+    for kernel, cls in ((_aff.apply_point, Point), (_aff.apply_vector, Vector))
+}
+_APPLY_HOMOGENEOUS = traced(_aff.apply_homogeneous, (16, 4), method=Method(Transform, "__matmul__", Homogeneous, Homogeneous))
+_INVERSE_ORTHOGONAL = traced(
+    _aff.inverse_orthogonal, (16,), method=Method(Transform, "inverse", Transform, frames="swap", kinds=(K.ROTATION, K.RIGID, K.ORTHOGONAL))
+)
 
 
 def _apply_normal(m: Any, n: Any) -> Any:

@@ -23,9 +23,10 @@ from typing import Any, TypeVar
 import numpy as np
 
 from . import _checks
+from ._compiled_method import Method
 from ._kernels import num
 from ._kernels import vec as _vec
-from ._value import Lazy, apply, array_repr, call, join_frames, readonly, single_components, slot_setters
+from ._value import Lazy, apply, apply_traced, array_repr, call, join_frames, readonly, single_components, slot_setters, traced
 from .errors import DegenerateInputError, PointAtInfinityError, format_indices
 
 T = TypeVar("T", bound="_Triple")
@@ -141,20 +142,20 @@ class Vector(_Triple):
 
     def __add__(self, other: Any) -> Any:
         if isinstance(other, Point):
-            return Point._trusted(apply(_vec.add, self, other), join_frames(self.frame, other.frame, "Vector + Point"))
+            return Point._trusted(apply_traced(_ADD, self, other), join_frames(self.frame, other.frame, "Vector + Point"))
         if isinstance(other, Vector) and not isinstance(other, Normal):
-            return Vector._trusted(apply(_vec.add, self, other), join_frames(self.frame, other.frame, "Vector + Vector"))
+            return Vector._trusted(apply_traced(_ADD, self, other), join_frames(self.frame, other.frame, "Vector + Vector"))
         return NotImplemented
 
     def __sub__(self, other: Any) -> Any:
         if isinstance(other, Point):
             raise TypeError("Vector - Point has no meaning: a direction minus a position; did you mean Point - Vector?")
         if isinstance(other, Vector) and not isinstance(other, Normal):
-            return Vector._trusted(apply(_vec.sub, self, other), join_frames(self.frame, other.frame, "Vector - Vector"))
+            return Vector._trusted(apply_traced(_SUB, self, other), join_frames(self.frame, other.frame, "Vector - Vector"))
         return NotImplemented
 
     def __neg__(self) -> Vector:
-        return type(self)._trusted(apply(_vec.neg, self), self.frame)
+        return type(self)._trusted(apply_traced(_NEG, self), self.frame)
 
     def __mul__(self, s: Any) -> Any:
         if isinstance(s, (_Triple, Homogeneous)):
@@ -181,7 +182,7 @@ class Vector(_Triple):
     def cross(self, other: Vector) -> Vector:
         """a×b (right-hand rule)."""
         f = join_frames(self.frame, other.frame, "cross")
-        return Vector._trusted(apply(_vec.cross, self, other), f)
+        return Vector._trusted(apply_traced(_CROSS, self, other), f)
 
     def norm(self) -> Any:
         """‖v‖, exact for tiny and huge components (pre-scaled)."""
@@ -190,7 +191,7 @@ class Vector(_Triple):
     def normalized(self: T) -> T:
         """v / ‖v‖; a zero vector raises :class:`DegenerateInputError`."""
         _require_nonzero(self, None)
-        return type(self)._trusted(apply(_vec.normalize, self), self.frame)
+        return type(self)._trusted(apply_traced(_NORMALIZE, self), self.frame)
 
     def angle_to(self, other: Vector) -> Any:
         """The angle in [0, π] between the two directions: atan2(‖a×b‖, a·b)."""
@@ -244,16 +245,16 @@ class Point(_Triple):
                 "or use Point.lerp for a point between them."
             )
         if isinstance(other, Vector) and not isinstance(other, Normal):
-            return Point._trusted(apply(_vec.add, self, other), join_frames(self.frame, other.frame, "Point + Vector"))
+            return Point._trusted(apply_traced(_ADD, self, other), join_frames(self.frame, other.frame, "Point + Vector"))
         return NotImplemented
 
     __radd__ = __add__
 
     def __sub__(self, other: Any) -> Any:
         if isinstance(other, Point):
-            return Vector._trusted(apply(_vec.sub, self, other), join_frames(self.frame, other.frame, "Point - Point"))
+            return Vector._trusted(apply_traced(_SUB, self, other), join_frames(self.frame, other.frame, "Point - Point"))
         if isinstance(other, Vector) and not isinstance(other, Normal):
-            return Point._trusted(apply(_vec.sub, self, other), join_frames(self.frame, other.frame, "Point - Vector"))
+            return Point._trusted(apply_traced(_SUB, self, other), join_frames(self.frame, other.frame, "Point - Vector"))
         return NotImplemented
 
     def __mul__(self, s: Any) -> Any:
@@ -397,3 +398,17 @@ def plain3(x: Any, name: str, *, finite: bool = True) -> Any:
     if isinstance(x, (Vector, Point)):
         return x.array
     return _checks.float_array(x, name, (3,), keep=False, finite=finite)
+
+
+# single values: the kernels as functions of their floats, compiled once they run often, and with them the
+# operators as C methods (xyzw._compiled_method) for the plainest operands: exact types, frames that agree
+_ADD = traced(_vec.add, (3, 3))
+_SUB = traced(_vec.sub, (3, 3))
+for _cls, _other, _result in ((Vector, Vector, Vector), (Vector, Point, Point), (Point, Vector, Point)):
+    traced(_vec.add, (3, 3), method=Method(_cls, "__add__", _result, _other, frames="join"))
+for _cls, _other, _result in ((Vector, Vector, Vector), (Point, Point, Vector), (Point, Vector, Point)):
+    traced(_vec.sub, (3, 3), method=Method(_cls, "__sub__", _result, _other, frames="join"))
+del _cls, _other, _result
+_NEG = traced(_vec.neg, (3,), method=Method(Vector, "__neg__", Vector, frames="keep"))
+_CROSS = traced(_vec.cross, (3, 3), method=Method(Vector, "cross", Vector, Vector, frames="join"))
+_NORMALIZE = traced(_vec.normalize, (3,), method=Method(Vector, "normalized", Vector, frames="keep", nonzero=True))

@@ -21,7 +21,6 @@ function is put in place, after :data:`xyzw._value.COMPILE_AFTER` calls.
 
 from __future__ import annotations
 
-import json
 from typing import Any
 
 _COMMON = r"""
@@ -267,6 +266,8 @@ static PyObject *bind_{i}(PyObject *module, PyObject *const *args, Py_ssize_t na
 
     def _doc(self) -> str:
         """The C string of the replaced method's docstring, with its signature first (for ``inspect``)."""
+        import json  # JSON's string escapes are C's for this text (and json is not imported with xyzw)
+
         fallback = _found(self.cls, self.name)
         code = getattr(fallback, "__code__", None)
         params = list(code.co_varnames[1 : code.co_argcount]) if code is not None else (["other"] if self.other is not None else [])

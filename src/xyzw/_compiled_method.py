@@ -110,6 +110,7 @@ class Method:
             raise ValueError(f"Expected `frames` to be one of {FRAMES}, got {frames!r}")
         self.cls, self.name, self.result, self.other = cls, name, result, other
         self.frames, self.kind_of, self.kinds, self.nonzero = frames, kind_of, kinds, nonzero
+        self.python = _found(cls, name)  # the Python method, whose signature and docstring this one takes
         self.fallback: Any = None  # the method replaced, while this one is bound
         self.descriptor: Any = None  # this one, bound
 
@@ -268,10 +269,9 @@ static PyObject *bind_{i}(PyObject *module, PyObject *const *args, Py_ssize_t na
         """The C string of the replaced method's docstring, with its signature first (for ``inspect``)."""
         import json  # JSON's string escapes are C's for this text (and json is not imported with xyzw)
 
-        fallback = _found(self.cls, self.name)
-        code = getattr(fallback, "__code__", None)
-        params = list(code.co_varnames[1 : code.co_argcount]) if code is not None else (["other"] if self.other is not None else [])
-        text = f"{self.name}($self{''.join(', ' + x for x in params)})\n--\n\n{getattr(fallback, '__doc__', None) or ''}"
+        code = self.python.__code__
+        params = "".join(f", {x}" for x in code.co_varnames[1 : code.co_argcount])
+        text = f"{self.name}($self{params})\n--\n\n{self.python.__doc__ or ''}"
         return json.dumps(text, ensure_ascii=False)
 
     # --- binding -------------------------------------------------------------------------------

@@ -168,8 +168,9 @@ def _is_array(p: Any) -> bool:
 
 
 def apply_traced(t: Any, *values: Any, **kw: Any) -> Any:
-    """:func:`apply` of the kernel of ``t`` (a :class:`Traced`), whose ``f`` takes single values' floats: it
-    counts them, so the kernel and the methods that run it are compiled once they run often."""
+    """:func:`apply` of the kernel of ``t`` (a :class:`Traced`) on one or two values; single values go
+    through ``t.f``, which counts its calls, so that the kernel and the methods that run it are compiled
+    once they run often."""
     if len(values) == 1:
         c = values[0]._c
         if c is not None:

@@ -134,7 +134,7 @@ def fixed_kind(ka: TransformKind, kb: TransformKind) -> TransformKind | None:
     """The kind of a product of transforms of kinds ``ka`` and ``kb`` where the kinds alone decide it, else
     None (a scale's matrix decides: :func:`compose_kind`)."""
     la, lb = _PARTS[ka][0], _PARTS[kb][0]
-    if (ka is not K.SCALE or kb is not K.SCALE) and ((la == _DIAG and lb not in (_I, _DIAG)) or (lb == _DIAG and la not in (_I, _DIAG))):
+    if (la == _DIAG and lb not in (_I, _DIAG)) or (lb == _DIAG and la not in (_I, _DIAG)):
         return None
     return compose_kind(ka, kb, None, None)
 
@@ -401,7 +401,7 @@ class Transform(Lazy):
             return self.compose(other)
         if isinstance(other, Homogeneous):
             c, d = self._c, other._c
-            if c is not None and d is not None:  # the kernel straight on the floats (apply's own first branch)
+            if c is not None and d is not None:  # the traced kernel on the floats
                 return Homogeneous._trusted(_APPLY_HOMOGENEOUS.f(*c, *d))
             return Homogeneous._trusted(self._apply_h(other.array))
         if isinstance(other, Rotation):

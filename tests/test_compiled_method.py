@@ -3,11 +3,9 @@
 from __future__ import annotations
 
 import inspect
-import json
 import os
 import pickle
 import shutil
-import subprocess
 import sys
 import textwrap
 
@@ -21,6 +19,7 @@ from xyzw import _compiled_method, _compiled_scalar, _value, transform
 from xyzw._kernels import affine
 
 from .strategies import rotations, transforms
+from .test_compiled_scalar import run_script
 
 if not sys.platform.startswith("linux"):
     pytest.skip("the compiled kernels are built on Linux only", allow_module_level=True)
@@ -250,10 +249,7 @@ _SCRIPT = textwrap.dedent(
 
 
 def _run(cache, calls, **env):
-    full = {**os.environ, "XYZW_CACHE_DIR": str(cache), "XYZW_COMPILED_SCALAR_AFTER": "3", **env}
-    done = subprocess.run([sys.executable, "-c", _SCRIPT, str(calls)], capture_output=True, text=True, env=full, timeout=300)
-    assert done.returncode == 0, done.stderr
-    return json.loads(done.stdout)
+    return run_script(_SCRIPT, cache, calls, 3, **env)
 
 
 def test_a_method_is_bound_with_its_compiled_kernel_and_not_when_that_is_off(tmp_path):

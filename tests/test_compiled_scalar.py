@@ -143,11 +143,17 @@ _SCRIPT = textwrap.dedent(
 )
 
 
-def _run(cache, calls, **env):
-    full = {**os.environ, "XYZW_CACHE_DIR": str(cache), "XYZW_COMPILED_SCALAR_AFTER": "5", **env}
-    done = subprocess.run([sys.executable, "-c", _SCRIPT, str(calls)], capture_output=True, text=True, env=full, timeout=300)
+def run_script(script, cache, calls, after, **env):
+    """``script``'s JSON output, run with ``calls`` in a fresh interpreter over the cache folder ``cache``, a
+    traced function compiled at its ``after``-th call."""
+    full = {**os.environ, "XYZW_CACHE_DIR": str(cache), "XYZW_COMPILED_SCALAR_AFTER": str(after), **env}
+    done = subprocess.run([sys.executable, "-c", script, str(calls)], capture_output=True, text=True, env=full, timeout=300)
     assert done.returncode == 0, done.stderr
     return json.loads(done.stdout)
+
+
+def _run(cache, calls, **env):
+    return run_script(_SCRIPT, cache, calls, 5, **env)
 
 
 def test_a_kernel_is_compiled_after_it_has_run_often_and_loaded_by_later_processes(tmp_path):

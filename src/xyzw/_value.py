@@ -114,6 +114,22 @@ def single_components(a: Any, shape: tuple[int, ...]) -> tuple[float, ...] | Non
     return None
 
 
+def finite_floats(x: Any, n: int) -> tuple[float, ...] | None:
+    """The ``n`` floats of one value given as a float64 NumPy vector ``(n,)`` or a list or tuple of ``n`` Python
+    floats, when all are finite; else None (the general path checks and converts it, or says why not)."""
+    t = type(x)
+    if t is _NDARRAY:
+        if x.shape != (n,) or x.dtype is not _F64:
+            return None
+        c = x.tolist()
+    elif (t is list or t is tuple) and len(x) == n and all(type(v) is float for v in x):
+        c = x
+    else:
+        return None
+    s = sum(c)  # finite unless one is NaN or inf (or the sum overflows: the general path takes those)
+    return tuple(c) if s - s == 0.0 else None
+
+
 class Lazy(Frozen):
     """A value whose data is an array ``(*shape, *TRAILING)`` or, for one float64 value, a tuple of floats.
 

@@ -20,9 +20,23 @@ from ._compiled_method import Method
 from ._kernels import mat as _mat
 from ._kernels import num
 from ._kernels import quat as _q
-from ._value import Lazy, apply, apply_array, array_repr, call, call_checking, call_finite, packed, readonly, slot_setters, traced, wider
+from ._value import (
+    Lazy,
+    apply,
+    apply_array,
+    array_repr,
+    call,
+    call_checking,
+    call_finite,
+    finite_floats,
+    packed,
+    readonly,
+    slot_setters,
+    traced,
+    wider,
+)
 from .errors import DegenerateInputError, FrameMismatchError, NotARotationError, ShapeError, format_indices
-from .vector import Point, Vector, plain3
+from .vector import Point, Vector, plain3, single3
 
 if TYPE_CHECKING:
     from .euler import Euler
@@ -121,12 +135,18 @@ class Rotation(Lazy):
         A quaternion already unit to 4 eps of its dtype is stored as given
         (``.wxyz`` returns it bit for bit); the others are divided by their norm.
         """
+        c = finite_floats(wxyz, 4)
+        if c is not None and any(c):  # one finite, non-zero quaternion: the kernel on its floats
+            return cls._trusted(_NORMALIZE_ONE.f(*c, _EPS4))
         a = _quat(wxyz, "wxyz")
         return cls._trusted(_normalized(a, "wxyz", _q.normalize_rotation))
 
     @classmethod
     def from_quat_xyzw(cls, xyzw: Any) -> Rotation:
         """From quaternions ``(..., 4)`` in (x, y, z, w) order (scipy, ROS, Unity, glTF)."""
+        c = finite_floats(xyzw, 4)
+        if c is not None and any(c):
+            return cls._trusted(_NORMALIZE_ONE.f(c[3], c[0], c[1], c[2], _EPS4))
         a = _quat(xyzw, "xyzw")
         return cls._trusted(_normalized(a, "xyzw", _normalize_xyzw))
 
@@ -200,6 +220,9 @@ class Rotation(Lazy):
     @classmethod
     def from_rotvec(cls, rotvec: Any) -> Rotation:
         """The exponential map of a rotation vector θ n̂ (radians); exactly identity at 0."""
+        c = single3(rotvec)
+        if c is not None:
+            return cls._trusted(_FROM_ROTVEC_ONE.f(*c))
         v = plain3(rotvec, "rotvec")
         return cls._trusted(call(_q.from_rotvec, v))
 
@@ -580,6 +603,10 @@ def _compose(a: Any, b: Any) -> Any:
 # the product of two single rotations, compiled once it has run often, and with it R @ S as a C method
 # (xyzw._compiled_method)
 _COMPOSE_ONE = traced(_compose, (4, 4), method=Method(Rotation, "__matmul__", Rotation, Rotation, frames="chain"))
+# one quaternion normalised (to 4 eps, as _normalized's float64 tolerance) and one rotation vector's rotation
+_EPS4 = 4 * float(np.finfo(np.float64).eps)
+_NORMALIZE_ONE = traced(_q.normalize_rotation, (4,), dyn=("tol",))
+_FROM_ROTVEC_ONE = traced(_q.from_rotvec, (3,))
 # one rotation applied to one vector or point, and R @ v as a C method for untagged operands
 _ROTATE_ONE = traced(_q.rotate, (4, 3))
 for _cls in (Vector, Point):

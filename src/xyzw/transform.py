@@ -29,7 +29,7 @@ from ._kernels import num
 from ._value import Lazy, apply, apply_traced, array_repr, call, call_checking, readonly, slot_setters, traced, wider
 from .errors import FrameMismatchError, NotARotationError, ShapeError, SingularMatrixError, XyzwError, format_indices
 from .rotation import Rotation
-from .vector import Homogeneous, Normal, Point, Vector, plain3
+from .vector import Homogeneous, Normal, Point, Vector, plain3, single3
 
 
 class TransformKind(enum.Enum):
@@ -218,6 +218,9 @@ class Transform(Lazy):
     @classmethod
     def from_translation(cls, t: Any) -> Transform:
         """T(t) = [I t; 0 1] from ``t`` of shape ``(..., 3)`` (or a :class:`Vector`)."""
+        c = single3(t)
+        if c is not None:  # one translation: the kernel on its floats
+            return cls._trusted(_TRANSLATION_ONE.f(*c), K.TRANSLATION)
         a = plain3(t, "t")
         return cls._from_kernel(_aff.translation(_lift.split(a)), a, K.TRANSLATION)
 
@@ -250,6 +253,8 @@ class Transform(Lazy):
 
     @classmethod
     def _elementary(cls, kernel: Any, theta: Any) -> Transform:
+        if type(theta) is float and theta - theta == 0.0:  # one finite angle: the kernel on the float
+            return cls._trusted(_aff.build(kernel(theta), (0.0, 0.0, 0.0)), K.ROTATION)
         a = _checks.float_array(theta, "theta")
         c = float(a) if isinstance(a, np.ndarray) and a.ndim == 0 else a
         lin = kernel(c)
@@ -312,6 +317,10 @@ class Transform(Lazy):
         Any other last row raises ``XyzwError`` (a ``ValueError``): projective
         matrices belong to :class:`xyzw.Projection`. The row is checked to 8·eps.
         """
+        if type(m) is np.ndarray and m.shape == (4, 4) and m.dtype == np.float64:
+            one = _one_matrix(m.ravel().tolist())
+            if one is not None:
+                return one
         a = _checks.float_array(m, "m", (4, 4))
         tol = 8 * _checks.eps(a.dtype)
         host = _checks.host(a)
@@ -585,6 +594,7 @@ _APPLY_TO = {
     kernel: traced(kernel, (16, 3), method=Method(Transform, "__matmul__", cls, cls, frames="untagged"))
     for kernel, cls in ((_aff.apply_point, Point), (_aff.apply_vector, Vector))
 }
+_TRANSLATION_ONE = traced(_aff.translation, (3,))
 _APPLY_HOMOGENEOUS = traced(_aff.apply_homogeneous, (16, 4), method=Method(Transform, "__matmul__", Homogeneous, Homogeneous))
 _INVERSE_ORTHOGONAL = traced(
     _aff.inverse_orthogonal, (16,), method=Method(Transform, "inverse", Transform, frames="swap", kinds=(K.ROTATION, K.RIGID, K.ORTHOGONAL))
@@ -610,6 +620,76 @@ def _device(a: Any) -> Any:
     import array_api_compat
 
     return array_api_compat.device(a)
+
+
+def _one_matrix(c: list[float]) -> Transform | None:
+    """:meth:`Transform.from_matrix` of one float64 matrix's 16 floats when they are finite, the last row is
+    ``0 0 0 1`` to its tolerance and the floats decide the kind (:func:`_kind_of_one`); else None."""
+    s = sum(c)
+    tol = _TOL8
+    if s - s != 0.0 or abs(c[12]) > tol or abs(c[13]) > tol or abs(c[14]) > tol or abs(c[15] - 1.0) > tol:
+        return None  # the general path raises, or (a finite sum that overflowed) takes it
+    fixed = (*c[:12], 0.0, 0.0, 0.0, 1.0)
+    kind = _kind_of_one(fixed)
+    return None if kind is None else Transform._trusted(fixed, kind)
+
+
+_TOL8 = 8 * 2.220446049250313e-16  # from_matrix's tolerance for the last row of a float64 matrix
+_TOL64 = 64 * 2.220446049250313e-16  # linalg.classify_array's tolerance for float64
+_MARGIN = 16 * 2.220446049250313e-16  # more than the rounding by which two ways of computing a Gram entry differ
+
+
+def _kind_of_one(c: tuple[float, ...]) -> TransformKind | None:
+    """:func:`_infer_kind` of one float64 matrix (its 16 floats, last row exact) decided on the floats where
+    the decision is clear of its tolerances, else None (then the batch path's SVD decides).
+
+    As in :func:`xyzw.linalg.classify_array`, the linear part L is judged scaled to a largest entry of 1,
+    where ``unit`` asks every singular value of L within ``tol`` of 1, ``uniform`` the largest and smallest
+    within ``tol`` of each other, and ``skew`` an off-diagonal entry of the Gram matrix LᵀL over ``tol``.
+    The eigenvalues of LᵀL are the squared singular values and differ from its diagonal by at most its
+    deviation from diagonal, so a Gram matrix within tol/2 of the identity (of its mean diagonal) is
+    unit (uniform) with room to spare, and one with an entry 3·tol away (12·tol times the mean) is not;
+    in between, None.
+    """
+    t0, t1, t2 = c[3], c[7], c[11]
+    tmax = max(abs(t0), abs(t1), abs(t2))
+    bound = _TOL64 * (tmax if tmax > 1.0 else 1.0)
+    has_t = abs(t0) > bound or abs(t1) > bound or abs(t2) > bound
+    a, b, d, e, f, g, h, i, j = c[0], c[1], c[2], c[4], c[5], c[6], c[8], c[9], c[10]
+    if (a, b, d, e, f, g, h, i, j) == (1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0):
+        return K.TRANSLATION if has_t else K.IDENTITY
+    if not has_t and b == 0.0 and d == 0.0 and e == 0.0 and g == 0.0 and h == 0.0 and i == 0.0:
+        return K.SCALE
+    scale = max(abs(a), abs(b), abs(d), abs(e), abs(f), abs(g), abs(h), abs(i), abs(j))
+    if not 1e-150 < scale < 1e150:  # a zero matrix, or one whose Gram matrix would leave the range: the SVD judges it
+        return None
+    a, b, d, e, f, g, h, i, j = a / scale, b / scale, d / scale, e / scale, f / scale, g / scale, h / scale, i / scale, j / scale
+    # the Gram matrix of the scaled columns (a, e, h), (b, f, i), (d, g, j)
+    g00, g11, g22 = a * a + e * e + h * h, b * b + f * f + i * i, d * d + g * g + j * j
+    g01, g02, g12 = a * b + e * f + h * i, a * d + e * g + h * j, b * d + f * g + i * j
+    det = a * (f * j - g * i) - b * (e * j - g * h) + d * (e * i - f * h)
+    off = max(abs(g01), abs(g02), abs(g12))
+    s2 = scale * scale  # unit asks the singular values of L itself near 1: its Gram matrix is s2 times this one
+    dev_unit = max(abs(g00 * s2 - 1.0), abs(g11 * s2 - 1.0), abs(g22 * s2 - 1.0), off * s2)
+    frob_unit = (
+        (g00 * s2 - 1.0) ** 2 + (g11 * s2 - 1.0) ** 2 + (g22 * s2 - 1.0) ** 2 + 2 * s2 * s2 * (g01 * g01 + g02 * g02 + g12 * g12)
+    ) ** 0.5
+    if frob_unit <= 0.5 * _TOL64:  # orthogonal: rigid (or a rotation) unless it reflects
+        if det > 0.0:
+            return K.RIGID if has_t else K.ROTATION
+        return K.ORTHOGONAL
+    if dev_unit <= 3 * _TOL64:
+        return None
+    mean = (g00 + g11 + g22) / 3
+    frob_uniform = ((g00 - mean) ** 2 + (g11 - mean) ** 2 + (g22 - mean) ** 2 + 2 * (g01 * g01 + g02 * g02 + g12 * g12)) ** 0.5
+    if frob_uniform > 0.5 * _TOL64 * mean:
+        # an eigenvalue spread over 12 tol·mean (at least 4 tol times the largest): singular values 2 tol apart
+        if max(abs(g00 - mean), abs(g11 - mean), abs(g22 - mean), off) > 12 * _TOL64 * mean:
+            return K.AFFINE  # not a uniform scale (and not orthogonal): nothing smaller holds
+        return None
+    if abs(off - _TOL64) <= _MARGIN:
+        return None
+    return K.SIMILARITY if det > 0.0 and off <= _TOL64 else K.AFFINE
 
 
 def _infer_kind(m: Any) -> TransformKind:

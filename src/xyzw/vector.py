@@ -18,7 +18,7 @@ array(5.)
 
 from __future__ import annotations
 
-from typing import Any, TypeVar
+from typing import Any, TypeVar, cast
 
 import numpy as np
 
@@ -26,7 +26,19 @@ from . import _checks
 from ._compiled_method import Method
 from ._kernels import num
 from ._kernels import vec as _vec
-from ._value import Lazy, apply, apply_traced, array_repr, call, join_frames, readonly, single_components, slot_setters, traced
+from ._value import (
+    Lazy,
+    apply,
+    apply_traced,
+    array_repr,
+    call,
+    finite_floats,
+    join_frames,
+    readonly,
+    single_components,
+    slot_setters,
+    traced,
+)
 from .errors import DegenerateInputError, PointAtInfinityError, format_indices
 
 T = TypeVar("T", bound="_Triple")
@@ -64,7 +76,14 @@ class _Triple(Lazy):
         if len(components) == 3:
             x, y, z = components
             if type(x) is float and type(y) is float and type(z) is float and x - x == 0.0 and y - y == 0.0 and z - z == 0.0:
-                self._init(_c=components, frame=frame)  # three finite Python floats (the array is made when asked)
+                _set_c(self, components)  # three finite Python floats (the array is made when asked)
+                _set_frame(self, frame)
+                return
+        elif len(components) == 1:
+            c = finite_floats(components[0], 3)  # one float64 vector, or a list of three floats
+            if c is not None:
+                _set_c(self, c)
+                _set_frame(self, frame)
                 return
         a = _components_to_array(components, type(self).__name__.lower(), 3)
         self._init(_a=a, _c=single_components(a, (3,)), frame=frame)
@@ -128,7 +147,7 @@ class _Triple(Lazy):
 
 
 _new = object.__new__
-(_set_frame,) = slot_setters(_Triple, "frame")
+_set_frame, _set_c = slot_setters(_Triple, "frame", "_c")
 
 
 def _scalar(s: Any) -> Any:
@@ -398,6 +417,14 @@ def plain3(x: Any, name: str, *, finite: bool = True) -> Any:
     if isinstance(x, (Vector, Point)):
         return x.array
     return _checks.float_array(x, name, (3,), keep=False, finite=finite)
+
+
+def single3(x: Any) -> tuple[float, float, float] | None:
+    """The three floats of one ``(3,)`` input to :func:`plain3` (a single Point or Vector, a float64 vector, a
+    list of three floats) when they are finite; else None (then :func:`plain3` takes it)."""
+    if isinstance(x, (Vector, Point)):
+        return cast("tuple[float, float, float] | None", x._c)
+    return cast("tuple[float, float, float] | None", finite_floats(x, 3))
 
 
 # single values: the kernels as functions of their floats, compiled once they run often, and with them the

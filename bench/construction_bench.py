@@ -22,12 +22,21 @@ import numpy as np
 import xyzw as xw
 from xyzw import _compiled_scalar, _value
 
-
-def _optional(name):
-    try:
-        return importlib.import_module(name)
-    except ImportError:
-        return None
+# each peer: the modules its statements use (namespace name -> module) and its statement per row
+PEERS = {
+    "scipy": ({"SR": "scipy.spatial.transform"}, {"quat_xyzw": "SR.Rotation.from_quat(xyzw)", "rotvec": "SR.Rotation.from_rotvec(v)",
+                                                 "rot_z": "SR.Rotation.from_euler('z', theta)"}),
+    "pytransform3d": ({"pt": "pytransform3d.transformations", "pr": "pytransform3d.rotations"}, {
+        "quat_wxyz": "pr.check_quaternion(q)", "rotvec": "pr.quaternion_from_compact_axis_angle(v)",
+        "translation": "pt.transform_from(np.eye(3), v)", "rot_z": "pr.active_matrix_from_angle(2, theta)", "matrix": "pt.check_transform(m)"}),
+    "pyrr": ({"pyrr": "pyrr"}, {"vector": "pyrr.Vector3(v)", "quat_xyzw": "pyrr.Quaternion(xyzw)", "translation": "pyrr.Matrix44.from_translation(v)",
+                                "rot_z": "pyrr.Matrix44.from_z_rotation(theta)", "matrix": "pyrr.Matrix44(m)"}),
+    "transforms3d": ({"t3q": "transforms3d.quaternions", "t3a": "transforms3d.affines"}, {
+        "rotvec": "t3q.axangle2quat(v, np.linalg.norm(v))", "translation": "t3a.compose(v, np.eye(3), np.ones(3))"}),
+    "PyGLM": ({"glm": "glm"}, {
+        "vector": "glm.dvec3(*v)", "vector_floats": "glm.dvec3(1.0, 2.0, 3.0)", "quat_wxyz": "glm.dquat(*q)",
+        "translation": "glm.translate(glm.dvec3(*v))", "rot_z": "glm.rotate(theta, glm.dvec3(0.0, 0.0, 1.0))", "matrix": "glm.dmat4(*m.T.ravel())"}),
+}  # fmt: skip
 
 
 def cases():
@@ -36,60 +45,17 @@ def cases():
     q = rng.standard_normal(4)
     q /= np.linalg.norm(q)
     xyzw = np.roll(q, -1)
-    theta = 0.3
     R = xw.Rotation.from_quat_wxyz(q).as_matrix().copy()
     m = np.eye(4)
     m[:3, :3], m[:3, 3] = R, v
-    qlist = [float(x) for x in q]
-    ns = {"xw": xw, "v": v, "q": q, "xyzw": xyzw, "theta": theta, "m": m, "qlist": qlist, "vlist": v.tolist()}
+    ns = {"xw": xw, "np": np, "v": v, "q": q, "xyzw": xyzw, "theta": 0.3, "m": m, "qlist": [float(x) for x in q]}
     peers = {}
-    scipy_rot = _optional("scipy.spatial.transform")
-    if scipy_rot is not None:
-        ns["SR"] = scipy_rot.Rotation
-        peers["scipy"] = {"quat_xyzw": "SR.from_quat(xyzw)", "rotvec": "SR.from_rotvec(v)", "rot_z": "SR.from_euler('z', theta)"}
-    pt = _optional("pytransform3d.transformations")
-    pr = _optional("pytransform3d.rotations")
-    if pt is not None and pr is not None:
-        ns["pt"], ns["pr"] = pt, pr
-        peers["pytransform3d"] = {
-            "quat_wxyz": "pr.check_quaternion(q)",
-            "rotvec": "pr.quaternion_from_compact_axis_angle(v)",
-            "translation": "pt.transform_from(np.eye(3), v)",
-            "rot_z": "pr.active_matrix_from_angle(2, theta)",
-            "matrix": "pt.check_transform(m)",
-        }
-        ns["np"] = np
-    pyrr = _optional("pyrr")
-    if pyrr is not None:
-        ns["pyrr"] = pyrr
-        peers["pyrr"] = {
-            "vector": "pyrr.Vector3(v)",
-            "quat_xyzw": "pyrr.Quaternion(xyzw)",
-            "translation": "pyrr.Matrix44.from_translation(v)",
-            "rot_z": "pyrr.Matrix44.from_z_rotation(theta)",
-            "matrix": "pyrr.Matrix44(m)",
-        }
-    t3d = _optional("transforms3d")
-    if t3d is not None:
-        importlib.import_module("transforms3d.quaternions")
-        importlib.import_module("transforms3d.affines")
-        ns["t3d"] = t3d
-        peers["transforms3d"] = {
-            "rotvec": "t3d.quaternions.axangle2quat(v, np.linalg.norm(v))",
-            "translation": "t3d.affines.compose(v, np.eye(3), np.ones(3))",
-        }
-        ns["np"] = np
-    glm = _optional("glm")
-    if glm is not None:
-        ns["glm"] = glm
-        peers["PyGLM"] = {
-            "vector": "glm.dvec3(*v)",
-            "vector_floats": "glm.dvec3(1.0, 2.0, 3.0)",
-            "quat_wxyz": "glm.dquat(*q)",
-            "translation": "glm.translate(glm.dvec3(*v))",
-            "rot_z": "glm.rotate(theta, glm.dvec3(0.0, 0.0, 1.0))",
-            "matrix": "glm.dmat4(*m.T.ravel())",
-        }
+    for name, (modules, table) in PEERS.items():
+        try:
+            ns.update({alias: importlib.import_module(module) for alias, module in modules.items()})
+        except ImportError:  # a peer not installed is left out
+            continue
+        peers[name] = table
     mine = {
         "vector_floats": "xw.Vector(1.0, 2.0, 3.0)",
         "vector": "xw.Vector(v)",

@@ -320,3 +320,25 @@ def test_a_bad_compile_threshold_is_refused_by_name():
         done = subprocess.run([sys.executable, "-c", "import xyzw"], capture_output=True, text=True, env=env, timeout=120)
         assert done.returncode != 0
         assert f"XYZW_COMPILED_SCALAR_AFTER must be a whole number of calls >= 1, got '{bad}'" in done.stderr
+
+
+def test_one_slerp_and_one_look_at_through_the_compiled_kernels():
+    """The kernels on Python floats give what the compiled functions behind the public calls give."""
+    from xyzw import camera, rotation
+    from xyzw._kernels import camera as cam
+
+    _warm(rotation._SLERP_ONE, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.5)
+    _warm(camera._SIN_BETWEEN, 0.0, 0.0, -1.0, 0.0, 1.0, 0.0)
+    _warm(camera._LOOK_AT_ONE, 0.0, 0.0, 0.0, 0.0, 0.0, -1.0, 0.0, 1.0, 0.0)
+    rng = np.random.default_rng(8)
+    rs, ss = xw.Rotation.random(20, rng=rng), xw.Rotation.random(20, rng=rng)
+    for i, t in enumerate(rng.uniform(-0.5, 1.5, 20)):
+        a, b = rs[i], ss[i]
+        assert a.slerp(b, float(t))._c == quat.slerp(a._c, b._c, t=float(t))
+    assert rs[0].slerp(rs[0], 0.25)._c == quat.slerp(rs[0]._c, rs[0]._c, t=0.25)
+    for e, t, u in rng.standard_normal((20, 3, 3)):
+        view = xw.Camera.look_at(e, t, u, forward="-z").view
+        want = tuple(x + 0.0 for x in cam.look_at_rh(tuple(e.tolist()), tuple(t.tolist()), tuple(u.tolist())))
+        assert view._c == want and view.kind is xw.TransformKind.RIGID
+    with pytest.raises(xw.DegenerateInputError, match="coincide"):
+        xw.Camera.look_at(np.zeros(3), np.zeros(3), np.array([0.0, 1.0, 0.0]), forward="-z")

@@ -33,7 +33,7 @@ from ._kernels import mat as _mat
 from ._kernels import num
 from ._kernels import projection as _proj
 from ._kernels import vec as _vec
-from ._value import Frozen, call, packed, readonly, slot_setters
+from ._value import Frozen, call, packed, readonly, slot_setters, traced
 from .errors import DegenerateInputError, ShapeError, XyzwError, format_indices
 from .transform import Transform, TransformKind
 from .vector import Point, Vector
@@ -146,8 +146,8 @@ class Camera(Frozen):
             if fe is not None and ft is not None and fu is not None:
                 # one camera: the checks and the kernel on Python floats; anything to refuse takes the path below
                 fd = (ft[0] - fe[0], ft[1] - fe[1], ft[2] - fe[2])
-                if fd != (0.0, 0.0, 0.0) and fu != (0.0, 0.0, 0.0) and _cam.sin_between(fd, fu) >= 1e-6:
-                    return cls._made(_cam.look_at_rh(fe, ft, fu), forward="-z", kind=TransformKind.RIGID)
+                if fd != (0.0, 0.0, 0.0) and fu != (0.0, 0.0, 0.0) and _SIN_BETWEEN.f(*fd, *fu) >= 1e-6:
+                    return cls._made(_LOOK_AT_ONE.f(*fe, *ft, *fu), forward="-z", kind=TransformKind.RIGID)
         e = _v3(eye, "eye")
         t = _v3(target, "target")
         up_a = _v3(up, "up")
@@ -169,7 +169,7 @@ class Camera(Frozen):
     @classmethod
     def _made(cls, m: Any, *, forward: str, kind: TransformKind) -> Camera:
         obj = object.__new__(cls)
-        m = tuple(c + 0.0 for c in m) if type(m) is tuple else m + 0.0  # no -0.0 entries
+        m = tuple(map(_PLUS_ZERO, m)) if type(m) is tuple else m + 0.0  # no -0.0 entries (0.0 + -0.0 is 0.0)
         obj._init(view=Transform._trusted(m, kind, "camera", "world"), forward_axis=forward)
         return obj
 
@@ -218,6 +218,10 @@ class Camera(Frozen):
         return readonly(near_pts), readonly(call(_vec.normalize, mid - near_pts))
 
 
+# one camera: the kernels as functions of the floats of eye, target and up (compiled once they run often)
+_SIN_BETWEEN = traced(_cam.sin_between, (3, 3))
+_LOOK_AT_ONE = traced(_cam.look_at_rh, (3, 3, 3))
+_PLUS_ZERO = (0.0).__add__
 _DEPTH_RANGES = {(-1.0, 1.0): (-1.0, 1.0), (0.0, 1.0): (0.0, 1.0), (1.0, 0.0): (1.0, 0.0)}
 
 

@@ -461,8 +461,10 @@ class Rotation(Lazy):
         same great circle.
         """
         tt = _t(t)
-        if self._c is None or other._c is None or type(tt) is not float:
-            _checks.broadcast_batch(self=self.shape, other=other.shape, t=tuple(np.shape(tt)))
+        c, d = self._c, other._c
+        if c is not None and d is not None and type(tt) is float:  # two single rotations: the traced kernel
+            return Rotation._trusted(_SLERP_ONE.f(*c, *d, tt))
+        _checks.broadcast_batch(self=self.shape, other=other.shape, t=tuple(np.shape(tt)))
         return Rotation._trusted(apply(_q.slerp, self, other, t=tt))
 
     def nlerp(self, other: Rotation, t: Any) -> Rotation:
@@ -607,6 +609,7 @@ _COMPOSE_ONE = traced(_compose, (4, 4), method=Method(Rotation, "__matmul__", Ro
 _EPS4 = 4 * float(np.finfo(np.float64).eps)
 _NORMALIZE_ONE = traced(_q.normalize_rotation, (4,), dyn=("tol",))
 _FROM_ROTVEC_ONE = traced(_q.from_rotvec, (3,))
+_SLERP_ONE = traced(_q.slerp, (4, 4), dyn=("t",))
 # one rotation applied to one vector or point, and R @ v as a C method for untagged operands
 _ROTATE_ONE = traced(_q.rotate, (4, 3))
 for _cls in (Vector, Point):

@@ -595,6 +595,7 @@ _APPLY_TO = {
     for kernel, cls in ((_aff.apply_point, Point), (_aff.apply_vector, Vector))
 }
 _TRANSLATION_ONE = traced(_aff.translation, (3,))
+_KIND_MEASURES = traced(_aff.kind_measures, (16,))
 _APPLY_HOMOGENEOUS = traced(_aff.apply_homogeneous, (16, 4), method=Method(Transform, "__matmul__", Homogeneous, Homogeneous))
 _INVERSE_ORTHOGONAL = traced(
     _aff.inverse_orthogonal, (16,), method=Method(Transform, "inverse", Transform, frames="swap", kinds=(K.ROTATION, K.RIGID, K.ORTHOGONAL))
@@ -649,42 +650,26 @@ def _kind_of_one(c: tuple[float, ...]) -> TransformKind | None:
     The eigenvalues of LᵀL are the squared singular values and differ from its diagonal by at most its
     deviation from diagonal, so a Gram matrix within tol/2 of the identity (of its mean diagonal) is
     unit (uniform) with room to spare, and one with an entry 3·tol away (12·tol times the mean) is not;
-    in between, None.
+    in between, None. The measures are :func:`xyzw._kernels.affine.kind_measures`.
     """
-    t0, t1, t2 = c[3], c[7], c[11]
-    tmax = max(abs(t0), abs(t1), abs(t2))
-    bound = _TOL64 * (tmax if tmax > 1.0 else 1.0)
-    has_t = abs(t0) > bound or abs(t1) > bound or abs(t2) > bound
-    a, b, d, e, f, g, h, i, j = c[0], c[1], c[2], c[4], c[5], c[6], c[8], c[9], c[10]
-    if (a, b, d, e, f, g, h, i, j) == (1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0):
+    lin = (c[0], c[1], c[2], c[4], c[5], c[6], c[8], c[9], c[10])
+    tmax, scale, frob_unit, dev_unit, det, mean, frob_uniform, dev_uniform, off = _KIND_MEASURES.f(*c)
+    has_t = tmax > _TOL64 * (tmax if tmax > 1.0 else 1.0)
+    if lin == (1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0):
         return K.TRANSLATION if has_t else K.IDENTITY
-    if not has_t and b == 0.0 and d == 0.0 and e == 0.0 and g == 0.0 and h == 0.0 and i == 0.0:
+    if not has_t and lin[1] == 0.0 and lin[2] == 0.0 and lin[3] == 0.0 and lin[5] == 0.0 and lin[6] == 0.0 and lin[7] == 0.0:
         return K.SCALE
-    scale = max(abs(a), abs(b), abs(d), abs(e), abs(f), abs(g), abs(h), abs(i), abs(j))
     if not 1e-150 < scale < 1e150:  # a zero matrix, or one whose Gram matrix would leave the range: the SVD judges it
         return None
-    a, b, d, e, f, g, h, i, j = a / scale, b / scale, d / scale, e / scale, f / scale, g / scale, h / scale, i / scale, j / scale
-    # the Gram matrix of the scaled columns (a, e, h), (b, f, i), (d, g, j)
-    g00, g11, g22 = a * a + e * e + h * h, b * b + f * f + i * i, d * d + g * g + j * j
-    g01, g02, g12 = a * b + e * f + h * i, a * d + e * g + h * j, b * d + f * g + i * j
-    det = a * (f * j - g * i) - b * (e * j - g * h) + d * (e * i - f * h)
-    off = max(abs(g01), abs(g02), abs(g12))
-    s2 = scale * scale  # unit asks the singular values of L itself near 1: its Gram matrix is s2 times this one
-    dev_unit = max(abs(g00 * s2 - 1.0), abs(g11 * s2 - 1.0), abs(g22 * s2 - 1.0), off * s2)
-    frob_unit = (
-        (g00 * s2 - 1.0) ** 2 + (g11 * s2 - 1.0) ** 2 + (g22 * s2 - 1.0) ** 2 + 2 * s2 * s2 * (g01 * g01 + g02 * g02 + g12 * g12)
-    ) ** 0.5
     if frob_unit <= 0.5 * _TOL64:  # orthogonal: rigid (or a rotation) unless it reflects
         if det > 0.0:
             return K.RIGID if has_t else K.ROTATION
         return K.ORTHOGONAL
     if dev_unit <= 3 * _TOL64:
         return None
-    mean = (g00 + g11 + g22) / 3
-    frob_uniform = ((g00 - mean) ** 2 + (g11 - mean) ** 2 + (g22 - mean) ** 2 + 2 * (g01 * g01 + g02 * g02 + g12 * g12)) ** 0.5
     if frob_uniform > 0.5 * _TOL64 * mean:
         # an eigenvalue spread over 12 tol·mean (at least 4 tol times the largest): singular values 2 tol apart
-        if max(abs(g00 - mean), abs(g11 - mean), abs(g22 - mean), off) > 12 * _TOL64 * mean:
+        if max(dev_uniform, off) > 12 * _TOL64 * mean:
             return K.AFFINE  # not a uniform scale (and not orthogonal): nothing smaller holds
         return None
     if abs(off - _TOL64) <= _MARGIN:

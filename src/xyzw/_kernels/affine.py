@@ -166,3 +166,31 @@ def decompose(m: M4) -> tuple[Any, ...]:
     scale = (u[0] * sign, u[4], u[8])
     shear = (u[1] / u[4] * sign, u[2] / u[8] * sign, u[5] / u[8])
     return (*t, *q, *scale, *shear)
+
+
+def kind_measures(m: M4) -> tuple[Any, ...]:
+    """What decides the kind of one affine matrix (``xyzw.transform._kind_of_one``), from the linear part L
+    scaled to a largest entry of 1 (as ``xyzw.linalg.classify_array`` judges it) and its Gram matrix G = LᵀL:
+    (the largest |t|, the scale, ‖s²G − I‖_F, max |s²G − I|, det L, the mean of G's diagonal, ‖G − mean·I‖_F,
+    the largest |G_ii − mean| and the largest |G_ij|, i ≠ j), s the scale."""
+    tmax = num.maximum(num.maximum(num.abs(m[3]), num.abs(m[7])), num.abs(m[11]))
+    lin = linear(m)
+    scale = num.abs(lin[0])
+    for x in lin[1:]:
+        scale = num.maximum(scale, num.abs(x))
+    scale = num.maximum(scale, 2.2250738585072014e-308)  # a zero matrix divides by the smallest normal, as there
+    a, b, d, e, f, g, h, i, j = (x / scale for x in lin)
+    g00, g11, g22 = a * a + e * e + h * h, b * b + f * f + i * i, d * d + g * g + j * j
+    g01, g02, g12 = a * b + e * f + h * i, a * d + e * g + h * j, b * d + f * g + i * j
+    det = a * (f * j - g * i) - b * (e * j - g * h) + d * (e * i - f * h)
+    off = num.maximum(num.maximum(num.abs(g01), num.abs(g02)), num.abs(g12))
+    s2 = scale * scale
+    u0, u1, u2 = g00 * s2 - 1.0, g11 * s2 - 1.0, g22 * s2 - 1.0
+    cross = g01 * g01 + g02 * g02 + g12 * g12
+    frob_unit = num.sqrt(u0 * u0 + u1 * u1 + u2 * u2 + 2 * s2 * s2 * cross)
+    dev_unit = num.maximum(num.maximum(num.maximum(num.abs(u0), num.abs(u1)), num.abs(u2)), off * s2)
+    mean = (g00 + g11 + g22) / 3
+    v0, v1, v2 = g00 - mean, g11 - mean, g22 - mean
+    frob_uniform = num.sqrt(v0 * v0 + v1 * v1 + v2 * v2 + 2 * cross)
+    dev_uniform = num.maximum(num.maximum(num.abs(v0), num.abs(v1)), num.abs(v2))
+    return (tmax, scale, frob_unit, dev_unit, det, mean, frob_uniform, dev_uniform, off)

@@ -68,7 +68,7 @@ KERNELS = {
     "affine.inverse_similarity": (affine.inverse_similarity, [("aff",)]),
     "affine.inverse_affine": (lambda m: affine.inverse_affine(m)[0], [("aff",)]),
     "affine.inverse_translation": (affine.inverse_translation, [("aff",)]),
-    "affine.kind_measures": (affine.kind_measures, [("aff",)]),
+    "affine.kind_measures": (affine.kind_measures, [(9,)]),
     "affine.decompose": (affine.decompose, [("aff",)]),
     "affine.rotation_x": (affine.rotation_x, [()]),
     "affine.rotation_y": (affine.rotation_y, [()]),

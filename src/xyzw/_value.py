@@ -119,15 +119,15 @@ def finite_floats(x: Any, n: int) -> tuple[float, ...] | None:
     floats, when all are finite; else None (the general path checks and converts it, or says why not)."""
     t = type(x)
     if t is _NDARRAY:
-        if x.shape != (n,) or x.dtype is not _F64:
+        if x.dtype is not _F64 or x.shape != (n,):
             return None
-        c = x.tolist()
+        c = tuple(x.tolist())
     elif (t is list or t is tuple) and len(x) == n and all(type(v) is float for v in x):
-        c = x
+        c = tuple(x)
     else:
         return None
     s = sum(c)  # finite unless one is NaN or inf (or the sum overflows: the general path takes those)
-    return tuple(c) if s - s == 0.0 else None
+    return c if s - s == 0.0 else None
 
 
 class Lazy(Frozen):

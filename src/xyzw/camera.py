@@ -36,7 +36,7 @@ from ._kernels import vec as _vec
 from ._value import Frozen, call, packed, readonly, slot_setters, traced
 from .errors import DegenerateInputError, ShapeError, XyzwError, format_indices
 from .transform import Transform, TransformKind
-from .vector import Point, Vector
+from .vector import Point, Vector, single3
 
 FORWARDS = ("-z", "+z")
 
@@ -51,23 +51,6 @@ def _v3(x: Any, name: str) -> Any:
     if isinstance(x, (Point, Vector)):
         return x.array
     return _checks.float_array(x, name, (3,), keep=False)
-
-
-def _single3(x: Any) -> tuple[float, float, float] | None:
-    """One finite float64 3-vector as Python floats (a NumPy array, a Point or Vector, a list), else None."""
-    if type(x) is np.ndarray:
-        if x.shape != (3,) or x.dtype != np.float64:
-            return None
-        c = tuple(x.tolist())
-    elif isinstance(x, (Point, Vector)):
-        if x._c is None:
-            return None
-        c = x._c
-    elif type(x) in (list, tuple) and len(x) == 3 and all(type(v) is float for v in x):
-        c = tuple(x)
-    else:
-        return None
-    return c if math.isfinite(c[0] + c[1] + c[2]) else None  # type: ignore[return-value]
 
 
 def _v3_host(x: Any, name: str) -> Any:
@@ -142,7 +125,7 @@ class Camera(Frozen):
         """
         _forward_sign(forward)
         if forward == "-z":
-            fe, ft, fu = _single3(eye), _single3(target), _single3(up)
+            fe, ft, fu = single3(eye), single3(target), single3(up)
             if fe is not None and ft is not None and fu is not None:
                 # one camera: the checks and the kernel on Python floats; anything to refuse takes the path below
                 fd = (ft[0] - fe[0], ft[1] - fe[1], ft[2] - fe[2])

@@ -18,7 +18,6 @@ array([1., 0., 0.])
 
 from __future__ import annotations
 
-import math
 from typing import Any
 
 import numpy as np
@@ -26,7 +25,7 @@ import numpy as np
 from . import _checks, _lift
 from ._kernels import num
 from ._kernels import quat as _q
-from ._value import Lazy, Traced, array_repr, call, readonly, slot_setters, traced
+from ._value import Lazy, Traced, array_repr, call, finite_floats, readonly, slot_setters, traced
 from .errors import ShapeError
 from .rotation import Rotation
 
@@ -89,7 +88,7 @@ class Euler(Lazy):
     def __init__(self, angles: Any, seq: str, *, frame: str) -> None:
         s, axes = parse_seq(seq)
         f = parse_frame(frame)
-        c = single_triple(angles)
+        c = finite_floats(angles, 3)
         _set_seq(self, s)
         _set_frame(self, f)
         _set_axes(self, axes)
@@ -212,25 +211,6 @@ class Euler(Lazy):
 
 def _euler_to_quat(a: Any, axes: tuple[int, int, int], intrinsic: bool) -> Any:
     return _q.from_euler(a[0], a[1], a[2], axes, intrinsic)
-
-
-_F64 = np.dtype(np.float64)
-
-
-def single_triple(angles: Any) -> tuple[float, float, float] | None:
-    """The floats of one finite float64 triple (a NumPy array of shape (3,), or a list or tuple of three
-    Python floats), else None."""
-    if type(angles) is np.ndarray:
-        if angles.dtype is not _F64 or angles.shape != (3,):
-            return None
-        a, b, c = angles.tolist()
-    elif type(angles) in (list, tuple) and len(angles) == 3:
-        a, b, c = angles
-        if type(a) is not float or type(b) is not float or type(c) is not float:
-            return None
-    else:
-        return None
-    return (a, b, c) if math.isfinite(a + b + c) else None
 
 
 _TO_QUAT: dict[tuple[tuple[int, int, int], str], Traced] = {}

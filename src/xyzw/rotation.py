@@ -230,7 +230,8 @@ class Rotation(Lazy):
     def from_euler(cls, angles: Any, seq: str, *, frame: str) -> Rotation:
         """From Euler angles; see :class:`xyzw.Euler` for ``seq`` and ``frame``."""
         if type(angles) is _NDARRAY and angles.dtype is _F64 and angles.shape == (3,) and type(seq) is str and type(frame) is str:
-            # one triple of a convention seen before: its floats through the traced kernel, no Euler in between
+            # one triple of a convention seen before: its floats through the traced kernel, no Euler in between;
+            # checked and built inline (finite_floats and _trusted cost 0.23 µs more, a third of the call)
             one = _EULER_ONE.get((seq, frame))
             if one is not None:
                 a, b, c = angles.tolist()
@@ -606,7 +607,7 @@ def _compose(a: Any, b: Any) -> Any:
 # (xyzw._compiled_method)
 _COMPOSE_ONE = traced(_compose, (4, 4), method=Method(Rotation, "__matmul__", Rotation, Rotation, frames="chain"))
 # one quaternion normalised (to 4 eps, as _normalized's float64 tolerance) and one rotation vector's rotation
-_EPS4 = 4 * float(np.finfo(np.float64).eps)
+_EPS4 = 4 * _checks.eps(np.dtype(np.float64))
 _NORMALIZE_ONE = traced(_q.normalize_rotation, (4,), dyn=("tol",))
 _FROM_ROTVEC_ONE = traced(_q.from_rotvec, (3,))
 _SLERP_ONE = traced(_q.slerp, (4, 4), dyn=("t",))

@@ -595,7 +595,7 @@ _APPLY_TO = {
     for kernel, cls in ((_aff.apply_point, Point), (_aff.apply_vector, Vector))
 }
 _TRANSLATION_ONE = traced(_aff.translation, (3,))
-_KIND_MEASURES = traced(_aff.kind_measures, (16,))
+_KIND_MEASURES = traced(_aff.kind_measures, (9,))
 _APPLY_HOMOGENEOUS = traced(_aff.apply_homogeneous, (16, 4), method=Method(Transform, "__matmul__", Homogeneous, Homogeneous))
 _INVERSE_ORTHOGONAL = traced(
     _aff.inverse_orthogonal, (16,), method=Method(Transform, "inverse", Transform, frames="swap", kinds=(K.ROTATION, K.RIGID, K.ORTHOGONAL))
@@ -635,9 +635,10 @@ def _one_matrix(c: list[float]) -> Transform | None:
     return None if kind is None else Transform._trusted(fixed, kind)
 
 
-_TOL8 = 8 * 2.220446049250313e-16  # from_matrix's tolerance for the last row of a float64 matrix
-_TOL64 = 64 * 2.220446049250313e-16  # linalg.classify_array's tolerance for float64
-_MARGIN = 16 * 2.220446049250313e-16  # more than the rounding by which two ways of computing a Gram entry differ
+_EPS = _checks.eps(np.dtype(np.float64))
+_TOL8 = 8 * _EPS  # from_matrix's tolerance for the last row of a float64 matrix
+_TOL64 = 64 * _EPS  # linalg.classify_array's tolerance for float64
+_MARGIN = 16 * _EPS  # more than the rounding by which two ways of computing a Gram entry differ
 
 
 def _kind_of_one(c: tuple[float, ...]) -> TransformKind | None:
@@ -653,12 +654,13 @@ def _kind_of_one(c: tuple[float, ...]) -> TransformKind | None:
     in between, None. The measures are :func:`xyzw._kernels.affine.kind_measures`.
     """
     lin = (c[0], c[1], c[2], c[4], c[5], c[6], c[8], c[9], c[10])
-    tmax, scale, frob_unit, dev_unit, det, mean, frob_uniform, dev_uniform, off = _KIND_MEASURES.f(*c)
-    has_t = tmax > _TOL64 * (tmax if tmax > 1.0 else 1.0)
+    tmax = max(abs(c[3]), abs(c[7]), abs(c[11]))
+    has_t = tmax > _TOL64 * (tmax if tmax > 1.0 else 1.0)  # classify_array's translation test
     if lin == (1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0):
         return K.TRANSLATION if has_t else K.IDENTITY
     if not has_t and lin[1] == 0.0 and lin[2] == 0.0 and lin[3] == 0.0 and lin[5] == 0.0 and lin[6] == 0.0 and lin[7] == 0.0:
         return K.SCALE
+    scale, frob_unit, dev_unit, det, mean, frob_uniform, dev_uniform, off = _KIND_MEASURES.f(*lin)
     if not 1e-150 < scale < 1e150:  # a zero matrix, or one whose Gram matrix would leave the range: the SVD judges it
         return None
     if frob_unit <= 0.5 * _TOL64:  # orthogonal: rigid (or a rotation) unless it reflects

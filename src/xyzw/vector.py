@@ -422,9 +422,10 @@ def plain3(x: Any, name: str, *, finite: bool = True) -> Any:
 def single3(x: Any) -> tuple[float, float, float] | None:
     """The three floats of one ``(3,)`` input to :func:`plain3` (a single Point or Vector, a float64 vector, a
     list of three floats) when they are finite; else None (then :func:`plain3` takes it)."""
-    if isinstance(x, (Vector, Point)):
-        return cast("tuple[float, float, float] | None", x._c)
-    return cast("tuple[float, float, float] | None", finite_floats(x, 3))
+    c = finite_floats(x, 3)
+    if c is None and isinstance(x, (Vector, Point)):
+        c = x._c
+    return cast("tuple[float, float, float] | None", c)
 
 
 # single values: the kernels as functions of their floats, compiled once they run often, and with them the

@@ -168,13 +168,11 @@ def decompose(m: M4) -> tuple[Any, ...]:
     return (*t, *q, *scale, *shear)
 
 
-def kind_measures(m: M4) -> tuple[Any, ...]:
-    """What decides the kind of one affine matrix (``xyzw.transform._kind_of_one``), from the linear part L
-    scaled to a largest entry of 1 (as ``xyzw.linalg.classify_array`` judges it) and its Gram matrix G = LᵀL:
-    (the largest |t|, the scale, ‖s²G − I‖_F, max |s²G − I|, det L, the mean of G's diagonal, ‖G − mean·I‖_F,
-    the largest |G_ii − mean| and the largest |G_ij|, i ≠ j), s the scale."""
-    tmax = num.maximum(num.maximum(num.abs(m[3]), num.abs(m[7])), num.abs(m[11]))
-    lin = linear(m)
+def kind_measures(lin: tuple[Any, ...]) -> tuple[Any, ...]:
+    """What decides the kind of one affine matrix beyond its translation (``xyzw.transform._kind_of_one``),
+    from its row-major linear part L scaled to a largest entry of 1 (as ``xyzw.linalg.classify_array``
+    judges it) and the Gram matrix G = LᵀL of the scaled L: (the scale s, ‖s²G − I‖_F, max |s²G − I|,
+    det L/s³, the mean m of G's diagonal, ‖G − m·I‖_F, the largest |G_ii − m| and the largest |G_ij|, i ≠ j)."""
     scale = num.abs(lin[0])
     for x in lin[1:]:
         scale = num.maximum(scale, num.abs(x))
@@ -193,4 +191,4 @@ def kind_measures(m: M4) -> tuple[Any, ...]:
     v0, v1, v2 = g00 - mean, g11 - mean, g22 - mean
     frob_uniform = num.sqrt(v0 * v0 + v1 * v1 + v2 * v2 + 2 * cross)
     dev_uniform = num.maximum(num.maximum(num.abs(v0), num.abs(v1)), num.abs(v2))
-    return (tmax, scale, frob_unit, dev_unit, det, mean, frob_uniform, dev_uniform, off)
+    return (scale, frob_unit, dev_unit, det, mean, frob_uniform, dev_uniform, off)

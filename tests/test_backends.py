@@ -447,35 +447,86 @@ def test_fused_loops_are_vectorised(kernel, reference, monkeypatch):
 
 
 def test_large_batches_run_in_spans_that_agree_with_one_loop(monkeypatch):
-    """Batches past XYZW_FUSED_PARALLEL_MIN run the same loop in one span per core, bit for bit."""
+    """Batches past XYZW_FUSED_PARALLEL_MIN run the same loop over several threads, bit for bit: a native
+    loop's threads claim chunks as they go, numba's own function runs one span per thread."""
     pytest.importorskip("numba")
     from xyzw import _fused, _lift
 
     q = np.random.default_rng(13).standard_normal((30_001, 4))
     one = np.asarray(_fused.run(quat.mul, (q, q[:1]), {})[0])
-    calls = []
-    original = _fused._spread
+    chunked, calls = [], []
+    original, run_chunks = _fused._spread, _fused._run_chunks
 
     def spy(loop, flat, strides, out):
-        def counted(*args):
-            calls.append(args[-1].shape[0])
-            return loop(*args)
+        if loop.chunks is not None:
+            return original(loop, flat, strides, out)
 
-        return original(counted, flat, strides, out)
+        class Counted:  # numba's own function: no chunked form
+            chunks = None
+
+            def __call__(self, *args):
+                calls.append(args[-1].shape[0])
+                return loop(*args)
+
+        return original(Counted(), flat, strides, out)
+
+    def counting(fn, pointers, n, threads):
+        chunked.append((n, threads))
+        return run_chunks(fn, pointers, n, threads)
 
     monkeypatch.setattr(_lift, "SPAN_MIN", 1000)
     monkeypatch.setattr(_fused, "_threads", lambda: 3)
     monkeypatch.setattr(_fused, "_spread", spy)
+    monkeypatch.setattr(_fused, "_run_chunks", counting)
     monkeypatch.setattr(_lift, "_pool", [])
     spans, finite = _fused.run(quat.mul, (q, q[:1]), {})
     assert finite
-    assert sorted(calls) == [10_000, 10_000, 10_001]
     np.testing.assert_array_equal(spans, one)
+    if _fused._programs[next(iter(_fused._programs))][0].native:
+        assert chunked == [(30_001, 3)] and not calls
     assert len(_lift._pool) == 1 and _lift._pool[0]._max_workers >= 2
     zero = q.copy()
-    zero[-1] = 0.0  # 0/0 in the last span only: reported, with no pass over the result
+    zero[-1] = 0.0  # 0/0 in the last chunk only: reported, with no pass over the result
     out, finite = _fused.run(quat.normalize, (zero,), {})
     assert not finite and np.isnan(out[-1]).all() and np.isfinite(out[:-1]).all()
+
+    monkeypatch.setattr(_fused.Loop, "chunks", property(lambda self: None), raising=False)
+    chunked.clear()
+    spans, finite = _fused.run(quat.mul, (q, q[:1]), {})
+    assert finite and not chunked and sorted(calls) == [10_000, 10_000, 10_001]
+    np.testing.assert_array_equal(spans, one)
+
+
+def test_threads_claim_every_chunk_once():
+    """_run_chunks: the threads share one counter; each element is claimed by exactly one of them, and a
+    worker that starts after the others ran out of chunks is cancelled or claims nothing."""
+    import ctypes
+    import threading
+
+    from xyzw import _fused
+
+    claimed, lock = [], threading.Lock()
+
+    def fake(*args):  # the C function's protocol (xyzw._native.chunks_source), in Python
+        *_pointers, n, counter, chunk = args
+        value = ctypes.c_int64.from_address(counter)
+        bad = 0
+        while True:
+            with lock:
+                lo = value.value
+                value.value = lo + chunk
+            if lo >= n:
+                return bad
+            claimed.append((lo, min(n, lo + chunk), threading.get_ident()))
+            bad |= lo <= 777 < lo + chunk
+
+    for n, threads in ((100_003, 2), (64, 3), (250_000, 4)):
+        claimed.clear()
+        assert _fused._run_chunks(fake, [0, 0], n, threads) is (n > 777)  # the claimer's "bad" reaches the caller
+        covered = np.zeros(n, dtype=int)
+        for lo, hi, _ in claimed:
+            covered[lo:hi] += 1
+        assert (covered == 1).all()
 
 
 _FORK_SCRIPT = """

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import ctypes
 import math
 import os
 import platform
@@ -153,11 +154,19 @@ def test_tiled_and_direct_c_loops_give_the_same_bits(kernel, widths, strides, tm
     for tiled in (True, False):
         src = _native.c_source(prog.lines, prog.booleans, names, refs, refs, strides, tiled=tiled)
         assert ("[64]" in src) is tiled
-        fn = _native.library(tmp_path, f"loop_{tiled}", src, len(widths) + 1, c=True)
+        chunks = _native.chunks_source([w * s for w, s in zip(widths, strides, strict=True)], len(refs))
+        fn = _native.library(tmp_path, f"loop_{tiled}", src, len(widths) + 1, c=True, chunks=chunks)
         assert fn is not None
         o = np.empty((n, len(refs)))
         bad = fn(*(a.ctypes.data for a in inputs), o.ctypes.data, n)
         results.append((bad, o))
-    assert results[0][0] == results[1][0] == 1
+        # its chunked form, in chunks of 64 with a short last one, by one thread
+        o, counter = np.empty((n, len(refs))), ctypes.c_int64(0)
+        bad = fn.chunks(*(a.ctypes.data for a in inputs), o.ctypes.data, n, ctypes.addressof(counter), 64)
+        assert counter.value >= n
+        results.append((bad, o))
+    assert results[0][0] == results[1][0] == results[2][0] == results[3][0] == 1
+    for _, o in results[2:]:
+        np.testing.assert_array_equal(o, results[0][1])
     np.testing.assert_array_equal(results[0][1], results[1][1])
     assert (np.signbit(results[0][1]) == np.signbit(results[1][1])).all()

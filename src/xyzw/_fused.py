@@ -22,6 +22,7 @@ this path when a backend is available. ``XYZW_FUSED=0`` (or
 
 from __future__ import annotations
 
+import ctypes
 import hashlib
 import importlib.util
 import inspect
@@ -114,13 +115,15 @@ class Loop:
     """One kernel's loop over a flat batch: ``loop(*inputs, out)`` returns whether any output is non-finite.
 
     ``native`` tells whether it is this machine's shared library (:mod:`xyzw._native`, called through
-    ctypes, no numba import: numba's code, or the C compiler's) or numba's compiled function.
+    ctypes, no numba import: numba's code, or the C compiler's) or numba's compiled function. A native
+    loop's ``chunks(*inputs, out, threads)`` runs it on ``threads`` threads that claim chunks of the batch
+    as they go (:func:`xyzw._native.chunks_source`); None otherwise.
     """
 
-    __slots__ = ("c_source", "call", "cfunc_source", "native", "njit_source")
+    __slots__ = ("c_source", "call", "cfunc_source", "chunks", "native", "njit_source")
 
-    def __init__(self, call: Any, native: bool, sources: tuple[str, str, str]) -> None:
-        self.call, self.native = call, native
+    def __init__(self, call: Any, native: bool, sources: tuple[str, str, str], chunks: Any = None) -> None:
+        self.call, self.native, self.chunks = call, native, chunks
         self.njit_source, self.cfunc_source, self.c_source = sources
 
     def __call__(self, *arrays: Any) -> bool:
@@ -176,22 +179,50 @@ def _codegen(prog: Any, in_names: list[list[str]], out: Any, strides: tuple[int,
     return (njit_src, cfunc_src, c_src), width, not isinstance(out, tuple)
 
 
-def _pointers(fn: Any, widths: Sequence[int], strides: Sequence[int], width: int) -> Any:
-    """A native loop over C-contiguous float64 arrays (the flat inputs and the output, or rows of them).
+def _pointers(fn: Any, widths: Sequence[int], strides: Sequence[int], width: int) -> tuple[Any, Any]:
+    """A native loop over C-contiguous float64 arrays (the flat inputs and the output, or rows of them),
+    and its chunked form over several threads (:class:`Loop`).
 
     The library reads and writes raw memory, so each array's layout and size is checked first: anything
     else raises (and the caller takes the component path) instead of touching memory it does not own.
     """
     sizes = [(w, bool(st)) for w, st in zip(widths, strides, strict=True)] + [(width, True)]
 
-    def call(*arrays: Any) -> int:
+    def addresses(arrays: Sequence[Any]) -> list[int]:
         n = arrays[-1].shape[0]
         for a, (w, strided) in zip(arrays, sizes, strict=True):
             if type(a) is not np.ndarray or a.dtype != np.float64 or not a.flags.c_contiguous or a.size != (w * n if strided else w):
                 raise TypeError("a native fused loop takes C-contiguous float64 arrays of its own sizes")
-        return int(fn(*(a.__array_interface__["data"][0] for a in arrays), n))
+        return [a.__array_interface__["data"][0] for a in arrays]
 
-    return call
+    def call(*arrays: Any) -> int:
+        return int(fn(*addresses(arrays), arrays[-1].shape[0]))
+
+    def chunks(*arrays: Any, threads: int) -> bool:
+        return _run_chunks(fn.chunks, addresses(arrays), arrays[-1].shape[0], threads)
+
+    return call, chunks
+
+
+# chunks per thread: small enough that the threads finish together, large enough for the loop's vector code
+_CHUNKS_PER_THREAD = 32
+
+
+def _run_chunks(fn: Any, pointers: list[int], n: int, threads: int) -> bool:
+    """``fn`` (:func:`xyzw._native.chunks_source`) on this thread and ``threads - 1`` workers, which share
+    one counter of the elements claimed. A worker that has not started when this thread runs out of
+    chunks is cancelled, so a slow wake-up costs nothing."""
+    from ._lift import workers
+
+    counter = ctypes.c_int64(0)
+    chunk = max(_native.C_TILE, n // (threads * _CHUNKS_PER_THREAD) // _native.C_TILE * _native.C_TILE)
+    args = (*pointers, n, ctypes.addressof(counter), chunk)
+    futures = [workers(threads - 1).submit(fn, *args) for _ in range(threads - 1)]
+    bad = fn(*args)
+    for f in futures:
+        if not f.cancel():
+            bad |= f.result()
+    return bool(bad)
 
 
 def _module(src: str) -> Any:
@@ -226,19 +257,25 @@ def _threads() -> int:
 
 
 def _spread(loop: Any, flat: list[Any], strides: Sequence[int], out: Any) -> bool:
-    """Run the loop over ``out``'s rows, in one contiguous span per core for large batches
-    (:func:`xyzw._lift.spread`); returns whether any output is non-finite.
+    """Run the loop over ``out``'s rows, over every core for large batches (:func:`xyzw._lift.span_threads`);
+    returns whether any output is non-finite. A native loop's threads claim chunks as they go
+    (:func:`_run_chunks`), numba's own function runs in one contiguous span per thread
+    (:func:`xyzw._lift.spread`).
 
-    The spans run the same serial loop (it releases the GIL), so each is the
+    The threads run the same serial loop (it releases the GIL), so each is the
     vectorised code: numba's ``prange`` version of a large kernel was not
     vectorised and ran slower on two cores than the serial loop on one.
     """
-    from ._lift import spread
+    from ._lift import span_threads, spread
+
+    threads = span_threads(out.shape[0], _threads())
+    if loop.chunks is not None and threads > 1:
+        return bool(loop.chunks(*flat, out, threads=threads))
 
     def span(lo: int, hi: int) -> bool:
         return bool(loop(*(x[lo:hi] if st else x for x, st in zip(flat, strides, strict=True)), out[lo:hi]))
 
-    return any(spread(out.shape[0], span, _threads()))
+    return any(spread(out.shape[0], span, threads))
 
 
 def _loop(sources: tuple[str, str, str], widths: Sequence[int], strides: Sequence[int], width: int) -> Loop:
@@ -246,16 +283,16 @@ def _loop(sources: tuple[str, str, str], widths: Sequence[int], strides: Sequenc
     C compiler's library of the loop (:func:`backend`)."""
     njit_src, cfunc_src, c_src = sources
     base, n_pointers = cache_dir(), len(widths) + 1
-    if backend() == "c":
-        name = f"xyzw_c_{hashlib.sha256(c_src.encode()).hexdigest()[:20]}"
-        fn = _native.library(base, name, c_src, n_pointers, c=True)
-        if fn is None:
-            raise OSError(f"no C-compiled loop {name} (see {_native.c_folder(base)})")  # the component path runs instead
-        return Loop(_pointers(fn, widths, strides, width), True, sources)
-    name = f"xyzw_fused_{hashlib.sha256(cfunc_src.encode()).hexdigest()[:20]}"
-    fn = _native.library(base, name, cfunc_src, n_pointers, c=False) if _native.enabled() else None
+    chunks = _native.chunks_source([w if st else 0 for w, st in zip(widths, strides, strict=True)], width)
+    c = backend() == "c"
+    src = c_src if c else cfunc_src
+    name = f"xyzw_{'c' if c else 'fused'}_{hashlib.sha256((src + chunks).encode()).hexdigest()[:20]}"
+    fn = _native.library(base, name, src, n_pointers, c=c, chunks=chunks) if c or _native.enabled() else None
     if fn is not None:
-        return Loop(_pointers(fn, widths, strides, width), True, sources)
+        call, chunked = _pointers(fn, widths, strides, width)
+        return Loop(call, True, sources, chunked)
+    if c:
+        raise OSError(f"no C-compiled loop {name} (see {_native.c_folder(base)})")  # the component path runs instead
     return Loop(_module(njit_src).loop, False, sources)
 
 

@@ -190,6 +190,25 @@ def cores() -> int:
     return len(affinity(0)) if affinity is not None else os.cpu_count() or 1
 
 
+def span_threads(n: int, threads: int) -> int:
+    """The threads that share a batch of ``n`` (:func:`spread`): 1 below :data:`SPAN_MIN` elements or off the
+    main thread, else up to ``threads`` with at least half of :data:`SPAN_MIN` each."""
+    if n < SPAN_MIN or threading.current_thread() is not threading.main_thread():
+        return 1
+    return max(1, min(threads, n // max(1, SPAN_MIN // 2)))
+
+
+def workers(k: int) -> Any:
+    """The pool of worker threads, with at least ``k`` of them (made on first use, and anew after a fork)."""
+    if not _pool or _pool[0]._max_workers < k:
+        from concurrent.futures import ThreadPoolExecutor
+
+        if _pool:
+            _pool[0].shutdown(wait=False)
+        _pool[:] = [ThreadPoolExecutor(max_workers=max(k + 1, cores()) - 1, thread_name_prefix="xyzw-span")]
+    return _pool[0]
+
+
 def spread(n: int, span: Callable[[int, int], Any], threads: int) -> list[Any]:
     """``span(lo, hi)`` over contiguous parts of ``range(n)``, one per thread, in order (the fused loops' spans).
 
@@ -200,17 +219,12 @@ def spread(n: int, span: Callable[[int, int], Any], threads: int) -> list[Any]:
     GIL: the NumPy blocks of :func:`run_blocked` ran up to twice as slow spread
     over two threads, each array operation being too short.
     """
-    k = min(threads, n // max(1, SPAN_MIN // 2))
-    if n < SPAN_MIN or k < 2 or threading.current_thread() is not threading.main_thread():
+    k = span_threads(n, threads)
+    if k < 2:
         return [span(0, n)]
-    if not _pool or _pool[0]._max_workers < k - 1:
-        from concurrent.futures import ThreadPoolExecutor
-
-        if _pool:
-            _pool[0].shutdown(wait=False)
-        _pool[:] = [ThreadPoolExecutor(max_workers=max(k, cores()) - 1, thread_name_prefix="xyzw-span")]
+    pool = workers(k - 1)
     cuts = [n * c // k for c in range(k + 1)]
-    futures = [_pool[0].submit(contextvars.copy_context().run, span, cuts[c], cuts[c + 1]) for c in range(1, k)]
+    futures = [pool.submit(contextvars.copy_context().run, span, cuts[c], cuts[c + 1]) for c in range(1, k)]
     first = span(cuts[0], cuts[1])
     return [first, *(f.result() for f in futures)]
 

@@ -207,19 +207,49 @@ def c_source(
     )
 
 
+CHUNKS = "xyzw_chunks"
+
+
+def chunks_source(rows: list[int], width: int) -> str:
+    """C for :data:`CHUNKS` ``(inputs..., out, n, next, chunk)``: :data:`SYMBOL`'s loop over the chunks of
+    ``chunk`` elements that it claims from the shared counter ``*next``, until none is left; returns whether
+    any output was non-finite. ``rows``: each input's floats per element (0 for a broadcast one).
+
+    Every thread of a batch calls it with the same counter, so a thread that starts late or shares its
+    core with another process's threads does less of the batch instead of holding up the others (a static
+    half per thread took as long as its slower half: one rotation applied to 10⁶ vectors, on two cores
+    beside another library's spinning thread, 2.0-2.6 ms instead of 1.1)."""
+    params = "".join(f"const double *p{i}, " for i in range(len(rows)))
+    args = "".join(f"p{i} + {r} * lo, " for i, r in enumerate(rows))
+    return (
+        f"\n#include <stdint.h>\n\nint32_t {SYMBOL}({'const double *, ' * len(rows)}double *, int64_t);\n\n"
+        f"int32_t {CHUNKS}({params}double *out, int64_t n, int64_t *next, int64_t chunk) {{\n"
+        "    int32_t bad = 0;\n    for (;;) {\n"
+        "        const int64_t lo = __atomic_fetch_add(next, chunk, __ATOMIC_RELAXED);\n"
+        "        if (lo >= n) return bad;\n"
+        f"        bad |= {SYMBOL}({args}out + {width} * lo, n - lo < chunk ? n - lo : chunk);\n"
+        "    }\n}\n"
+    )
+
+
 def _bind(path: Path, n_pointers: int) -> Any:
+    """The library's loop, with its chunked form (:func:`chunks_source`) as ``fn.chunks``."""
     lib = ctypes.CDLL(str(path))
     fn = getattr(lib, SYMBOL)
     fn.argtypes = [ctypes.c_void_p] * n_pointers + [ctypes.c_int64]
     fn.restype = ctypes.c_int32
-    fn._xyzw_library = lib  # the handle lives as long as the function
+    chunks = getattr(lib, CHUNKS)
+    chunks.argtypes = [ctypes.c_void_p] * n_pointers + [ctypes.c_int64, ctypes.c_void_p, ctypes.c_int64]
+    chunks.restype = ctypes.c_int32
+    fn._xyzw_library, fn.chunks = lib, chunks  # the handle lives as long as the function
     return fn
 
 
-def library(base: Path, name: str, source: str, n_pointers: int, *, c: bool) -> Any:
+def library(base: Path, name: str, source: str, n_pointers: int, *, c: bool, chunks: str) -> Any:
     """This machine's library for ``name`` and its function: loaded when it was built before (no numba
     import), else built from ``source`` (a numba module defining the cfunc ``cloop``, or with ``c`` the C
-    of :func:`c_source`) unless a build failed before; None when there is none."""
+    of :func:`c_source`) and the C of ``chunks`` (:func:`chunks_source`) unless a build failed before;
+    None when there is none."""
     folder = c_folder(base) if c else _folder(base)
     if folder is None:
         return None
@@ -231,7 +261,8 @@ def library(base: Path, name: str, source: str, n_pointers: int, *, c: bool) -> 
             pass  # a damaged library: built again below
     if name in _failed or (folder / f"{name}.failed").exists():
         return None
-    return link(folder, name, _c_files(source) if c else _numba_files(name, source), lambda so: _bind(so, n_pointers))
+    files = _c_files(source + chunks) if c else _numba_files(name, source, chunks)
+    return link(folder, name, files, lambda so: _bind(so, n_pointers))
 
 
 def _emit_object(cfunc: Any) -> bytes:
@@ -249,13 +280,15 @@ def _emit_object(cfunc: Any) -> bytes:
     return bytes(machine.emit_object(module))
 
 
-def _numba_files(name: str, source: str) -> Any:
-    """What the linker gets for a numba loop: the cfunc's object file and the helpers it references."""
+def _numba_files(name: str, source: str, chunks: str) -> Any:
+    """What the linker gets for a numba loop: the cfunc's object file, the helpers it references and its
+    chunked form."""
 
     def files(folder: Path) -> tuple[dict[str, bytes], list[str]]:
         namespace: dict[str, Any] = {}
         exec(compile(source, str(folder / f"{name}.py"), "exec"), namespace)
-        return {"loop.o": _emit_object(namespace["cloop"]), "helpers.c": _HELPERS_C.encode()}, ["-shared", "-fPIC", "-O2"]
+        helpers = (_HELPERS_C + chunks).encode()
+        return {"loop.o": _emit_object(namespace["cloop"]), "helpers.c": helpers}, ["-shared", "-fPIC", "-O2"]
 
     return files
 

@@ -303,9 +303,12 @@ def compiled(
     static: dict[str, Any],
     dyn_names: tuple[str, ...],
     strides: tuple[int, ...],
+    key: Any = None,
 ) -> tuple[Loop, int, bool]:
-    """(the loop, output width, scalar output) for a kernel signature and stride pattern."""
-    key = (_key(kernel, widths, bare, static, dyn_names), strides, backend())
+    """(the loop, output width, scalar output) for a kernel signature and stride pattern (``key``: its
+    :func:`_key`, strides and backend, when the caller has it)."""
+    if key is None:
+        key = (_key(kernel, widths, bare, static, dyn_names), strides, backend())
     hit = _programs.get(key)
     if hit is not None:
         return hit  # type: ignore[no-any-return]
@@ -338,7 +341,7 @@ def run(kernel: Any, arrays: tuple[Any, ...], params: dict[str, Any], matrix: tu
     if sig in _unfusable:
         return None
     try:
-        loop, width, scalar_out = compiled(kernel, tuple(widths), tuple(bare), static, tuple(dyn), tuple(strides))
+        loop, width, scalar_out = compiled(kernel, tuple(widths), tuple(bare), static, tuple(dyn), tuple(strides), sig)
         out = np.empty((n, width))
         bad = _spread(loop, flat, strides, out)
     except MemoryError:

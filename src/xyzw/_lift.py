@@ -12,6 +12,7 @@ which :func:`spread` runs in one span per core).
 from __future__ import annotations
 
 import contextvars
+import math
 import os
 import threading
 from collections.abc import Callable
@@ -122,7 +123,7 @@ class Flat:
                  shape: tuple[int, ...], dyn: dict[str, Any], static: dict[str, Any]) -> None:  # fmt: skip
         self.inputs, self.widths, self.bare, self.strides = inputs, widths, bare, strides
         self.shape, self.dyn, self.static = shape, dyn, static
-        self.n = int(np.prod(shape)) if shape else 1
+        self.n = math.prod(shape)
 
 
 def flatten(arrays: tuple[Any, ...], params: dict[str, Any], matrix: tuple[bool, ...] | None) -> Flat | None:
@@ -154,17 +155,19 @@ def flatten(arrays: tuple[Any, ...], params: dict[str, Any], matrix: tuple[bool,
         raw.append(v[..., None])
         widths.append(1)
         bare.append(True)
-    try:
-        shape = tuple(np.broadcast_shapes(*shapes))
-    except ValueError:
-        return None
-    n = int(np.prod(shape)) if shape else 1
+    shape = max(shapes, key=len)
+    if any(sh != shape for sh in shapes):  # math.prod and this test: a tenth of np.broadcast_shapes and np.prod
+        try:
+            shape = tuple(np.broadcast_shapes(*shapes))
+        except ValueError:
+            return None
+    n = math.prod(shape)
     inputs, strides = [], []
     for x, sh in zip(raw, shapes, strict=True):
-        if tuple(sh) == shape:
+        if sh == shape:
             inputs.append(x.reshape(n, x.shape[-1]))
             strides.append(1)
-        elif int(np.prod(sh)) == 1:
+        elif math.prod(sh) == 1:
             inputs.append(x.reshape(1, x.shape[-1]))
             strides.append(0)
         else:

@@ -30,7 +30,7 @@ pytestmark = [
 
 
 def _methods():
-    return [m for t in _value._traced.values() for m in t.methods]
+    return [m for t in _value._traced.values() for m in t.methods if isinstance(m, _compiled_method.Method)]
 
 
 @pytest.fixture(scope="module")
@@ -218,6 +218,42 @@ def test_unbinding_puts_the_replaced_method_back(bound):
         _compiled_scalar.promote(_python_function(traced), traced.install, traced._glue)
         _compiled_scalar.wait()
     assert vars(xw.Vector)["__neg__"] is method.descriptor
+
+
+EULER_CONVENTIONS = [("ZYX", "intrinsic"), ("xyz", "extrinsic"), ("XYX", "intrinsic"), ("zxz", "extrinsic")]
+
+
+@pytest.mark.parametrize("seq, frame", EULER_CONVENTIONS)
+def test_one_euler_triple_is_made_in_c_as_the_general_path_makes_it(seq, frame):
+    """Rotation.from_euler of one triple, once its kernel is compiled, builds the value in C (a Maker): the
+    general path's floats bit for bit (signs of zeros too), untagged, and the same error for NaN and inf."""
+    e = np.array([0.1, -0.2, 0.3])
+    xw.Rotation.from_euler(e, seq, frame=frame)  # registers the convention's maker
+    make = xw.rotation._EULER_ONE[(seq, frame)]
+    assert isinstance(make, _compiled_method.Maker)
+    for _ in range(_value.COMPILE_AFTER + 1):
+        xw.Rotation.from_euler(e, seq, frame=frame)
+    _compiled_scalar.wait()
+    assert type(make.fn).__name__ == "builtin_function_or_method"
+
+    def general(angles):
+        return xw.Euler(angles, seq, frame=frame).to_rotation()
+
+    @settings(max_examples=80, deadline=None)
+    @given(st.tuples(finite, finite, finite) | st.sampled_from([(0.0, -0.0, 0.0), (-0.0, -0.0, -0.0), (np.pi, 0.0, -np.pi)]))
+    def check(angles):
+        got, want = xw.Rotation.from_euler(np.array(angles), seq, frame=frame), general(np.array(angles))
+        assert type(got) is xw.Rotation and got.to is None and got.frm is None
+        assert got._c == tuple(want.wxyz.tolist()) and list(np.signbit(got._c)) == list(np.signbit(want.wxyz))
+        assert make.fn(*angles)._c == make.python(*angles)._c
+
+    check()
+    for bad in ([np.nan, 0.0, 0.0], [0.0, np.inf, 0.0], [0.0, 0.0, -np.inf]):
+        assert make.fn(*bad) is None and make.python(*bad) is None
+        with pytest.raises(xw.NonFiniteError, match="angles"):
+            xw.Rotation.from_euler(np.array(bad), seq, frame=frame)
+    with pytest.raises(TypeError, match="expected 3 numbers"):
+        make.fn(1.0, 2.0)
 
 
 def test_a_method_rule_is_checked():

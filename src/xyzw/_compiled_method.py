@@ -293,6 +293,100 @@ static PyObject *bind_{i}(PyObject *module, PyObject *const *args, Py_ssize_t na
             self.fallback = self.descriptor = None
 
 
+class Maker:
+    """One single ``result`` from the kernel's input floats, ``maker.fn(*floats)``: a new value whose ``_c`` is
+    the kernel's tuple and whose slots ``untagged`` are None; None instead when a float is not finite (the
+    caller's general path then decides, and raises). Compiled with the kernel, it builds the value in C
+    (``Rotation.from_euler`` of one triple: 0.72 -> 0.4 µs); until then ``fn`` does the same in Python.
+    ``traced`` (:class:`xyzw._value.Traced`) is the kernel's, which :func:`maker` attaches it to."""
+
+    def __init__(self, traced: Any, result: type, untagged: tuple[str, ...]) -> None:
+        from ._value import slot_setters
+
+        self.result, self.untagged = result, untagged
+        new, setters = object.__new__, slot_setters(result, "_c", *untagged)
+        finite = _finite_floats
+
+        def fn(*xs: float) -> Any:
+            if not finite(xs):
+                return None
+            obj: Any = new(result)
+            setters[0](obj, traced.f(*xs))
+            for put in setters[1:]:
+                put(obj, None)
+            return obj
+
+        self.fn: Any = fn
+        self.python = fn
+
+    def glue(self, i: int, widths: tuple[int, ...]) -> tuple[str, str]:
+        """The C function ``bind_<i>(result, *slot descriptors)`` returns: ``fn`` compiled (:meth:`Method.glue`)."""
+        p, w, n_slots = f"m{i}_", sum(widths), 1 + len(self.untagged)
+        code = f"""
+static PyTypeObject *{p}result;
+static Py_ssize_t {p}at[{n_slots}];
+
+static PyObject *{p}make(PyObject *module, PyObject *const *args, Py_ssize_t nargs) {{
+    (void)module;
+    if (nargs != {w}) {{
+        PyErr_Format(PyExc_TypeError, "expected {w} numbers, got %zd", nargs);
+        return NULL;
+    }}
+    double x[{w}];
+    for (Py_ssize_t j = 0; j < {w}; j++) {{
+        x[j] = PyFloat_AsDouble(args[j]);
+        if (x[j] == -1.0 && PyErr_Occurred()) return NULL;
+        if (x[j] - x[j] != 0.0) Py_RETURN_NONE;  /* inf or NaN: the general path decides */
+    }}
+    PyObject *out = compute(x);
+    if (out == NULL) return NULL;
+    PyObject *obj = {p}result->tp_alloc({p}result, 0);
+    if (obj == NULL) {{ Py_DECREF(out); return NULL; }}
+    SLOT(obj, {p}at[0]) = out;
+    for (int j = 1; j < {n_slots}; j++) {{ Py_INCREF(Py_None); SLOT(obj, {p}at[j]) = Py_None; }}
+    return obj;
+}}
+
+static PyMethodDef {p}def = {{"make", (PyCFunction)(void (*)(void)){p}make, METH_FASTCALL, NULL}};
+
+/* bind_{i}(result, *slot descriptors): the compiled maker */
+static PyObject *bind_{i}(PyObject *module, PyObject *const *args, Py_ssize_t nargs) {{
+    (void)module;
+    if (nargs != 1 + {n_slots} || !PyType_Check(args[0])) {{
+        PyErr_SetString(PyExc_TypeError, "bind_{i}(result, *slots)");
+        return NULL;
+    }}
+    for (Py_ssize_t j = 0; j < {n_slots}; j++)
+        if (slot_offset(args[1 + j], &{p}at[j]) < 0) return NULL;
+    Py_INCREF(args[0]);
+    Py_XSETREF({p}result, (PyTypeObject *)args[0]);
+    return PyCFunction_New(&{p}def, NULL);
+}}
+"""
+        return code, f'{{"bind_{i}", (PyCFunction)(void (*)(void))bind_{i}, METH_FASTCALL, NULL}}, '
+
+    def bind(self, module: Any, i: int) -> None:
+        slots = [getattr(self.result, name) for name in ("_c", *self.untagged)]
+        self.fn = getattr(module, f"bind_{i}")(self.result, *slots)
+
+    def unbind(self) -> None:
+        self.fn = self.python
+
+
+def _finite_floats(xs: tuple[float, ...]) -> bool:
+    return all(x - x == 0.0 for x in xs)
+
+
+def maker(traced: Any, result: type, untagged: tuple[str, ...] = ()) -> Maker:
+    """The :class:`Maker` of ``result`` by ``traced``'s kernel, compiled with it (one per pair)."""
+    for m in traced.methods:
+        if isinstance(m, Maker) and m.result is result and m.untagged == untagged:
+            return m
+    m = Maker(traced, result, untagged)
+    traced.methods.append(m)
+    return m
+
+
 def _found(cls: type, name: str) -> Any:
     """``cls``'s attribute ``name`` as stored (a function, not a bound method), from its class or a base."""
     for klass in cls.__mro__:
@@ -304,7 +398,7 @@ def _found(cls: type, name: str) -> Any:
 def python_method(cls: type, name: str, methods: list[Method]) -> Any:
     """The Python method ``name`` of ``cls`` behind the compiled ones of ``methods`` bound over it."""
     current = _found(cls, name)
-    by_descriptor = {id(m.descriptor): m for m in methods if m.descriptor is not None}
+    by_descriptor = {id(m.descriptor): m for m in methods if getattr(m, "descriptor", None) is not None}
     while id(current) in by_descriptor:
         current = by_descriptor[id(current)].fallback
     return current

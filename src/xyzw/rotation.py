@@ -10,7 +10,6 @@ Vector([0., 1., 0.])
 
 from __future__ import annotations
 
-import math
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -230,22 +229,18 @@ class Rotation(Lazy):
     def from_euler(cls, angles: Any, seq: str, *, frame: str) -> Rotation:
         """From Euler angles; see :class:`xyzw.Euler` for ``seq`` and ``frame``."""
         if type(angles) is _NDARRAY and angles.dtype is _F64 and angles.shape == (3,) and type(seq) is str and type(frame) is str:
-            # one triple of a convention seen before: its floats through the traced kernel, no Euler in between;
-            # checked and built inline (finite_floats and _trusted cost 0.23 µs more, a third of the call)
-            one = _EULER_ONE.get((seq, frame))
-            if one is not None:
-                a, b, c = angles.tolist()
-                if math.isfinite(a + b + c):
-                    obj = _new(cls)
-                    _set_floats(obj, one.f(a, b, c))
-                    _set_to(obj, None)
-                    _set_frm(obj, None)
-                    return obj
-        from . import euler
+            # one triple of a convention seen before: its floats through the traced kernel into a new value
+            # (compiled: checked and built in C), no Euler in between
+            make = _EULER_ONE.get((seq, frame))
+            if make is not None and cls is Rotation:
+                obj = make.fn(*angles.tolist())
+                if obj is not None:
+                    return obj  # type: ignore[no-any-return]
+        from . import _compiled_method, euler
 
         e = euler.Euler(angles, seq, frame=frame)
         if type(seq) is str and type(frame) is str:
-            _EULER_ONE[(seq, frame)] = euler.one_triple(e._axes, e.frame)
+            _EULER_ONE[(seq, frame)] = _compiled_method.maker(euler.one_triple(e._axes, e.frame), Rotation, ("to", "frm"))
         return e.to_rotation()
 
     @classmethod
@@ -520,7 +515,7 @@ class Rotation(Lazy):
 _new = object.__new__
 _NDARRAY = np.ndarray
 _F64 = np.dtype(np.float64)
-_EULER_ONE: dict[tuple[str, str], Any] = {}  # (seq as given, frame) -> its xyzw.euler.one_triple (a Traced)
+_EULER_ONE: dict[tuple[str, str], Any] = {}  # (seq as given, frame) -> the Maker of one triple (xyzw._compiled_method)
 _set_to, _set_frm, _set_floats = slot_setters(Rotation, "to", "frm", "_c")
 
 

@@ -297,7 +297,7 @@ class Maker:
     """One single ``result`` from the kernel's input floats, ``maker.fn(*floats)``: a new value whose ``_c`` is
     the kernel's tuple and whose slots ``untagged`` are None; None instead when a float is not finite (the
     caller's general path then decides, and raises). Compiled with the kernel, it builds the value in C
-    (``Rotation.from_euler`` of one triple: 0.72 -> 0.4 µs); until then ``fn`` does the same in Python.
+    (``Rotation.from_euler`` of one triple: 0.72 -> 0.50 µs); until then ``fn`` does the same in Python.
     ``traced`` (:class:`xyzw._value.Traced`) is the kernel's, which :func:`maker` attaches it to."""
 
     def __init__(self, traced: Any, result: type, untagged: tuple[str, ...]) -> None:

@@ -5,8 +5,8 @@ compiles that code into a loop over the batch. Where a C compiler is at hand
 (Linux), the loop's machine code is linked into a shared library in the cache
 folder (:mod:`xyzw._native`), which later processes load with ctypes without
 importing numba; otherwise the loop is a module in the cache folder compiled
-with numba's own on-disk cache. Large batches run the loop in one span per
-core. The kernel source stays the only statement of each formula; tests
+with numba's own on-disk cache. Large batches run the loop on every
+core, each thread claiming chunks of the batch as it goes. The kernel source stays the only statement of each formula; tests
 assert both paths agree.
 
 Without numba, the same loop is written as C and compiled by the system C

@@ -6,7 +6,7 @@ batches become one array per component. ``join`` broadcasts components of
 different batch shapes (kernels may return constants such as ``0.0``).
 :func:`flatten` and :func:`run_blocked` run a large NumPy batch a
 cache-sized block at a time (and give the fused loops their flat inputs,
-which :func:`spread` runs in one span per core).
+which run over every core: :func:`span_threads`, :func:`workers`, :func:`spread`).
 """
 
 from __future__ import annotations

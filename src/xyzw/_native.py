@@ -216,9 +216,9 @@ def chunks_source(rows: list[int], width: int) -> str:
     any output was non-finite. ``rows``: each input's floats per element (0 for a broadcast one).
 
     Every thread of a batch calls it with the same counter, so a thread that starts late or shares its
-    core with another process's threads does less of the batch instead of holding up the others (a static
-    half per thread took as long as its slower half: one rotation applied to 10⁶ vectors, on two cores
-    beside another library's spinning thread, 2.0-2.6 ms instead of 1.1)."""
+    core with another library's spinning threads does less of the batch instead of holding up the others:
+    with a fixed half per thread, a batch took as long as its slower half (one rotation applied to 10⁶
+    vectors right after scipy's call, on two cores: 2.5 ms with halves, 1.35-1.45 with chunks)."""
     params = "".join(f"const double *p{i}, " for i in range(len(rows)))
     args = "".join(f"p{i} + {r} * lo, " for i, r in enumerate(rows))
     return (

@@ -342,7 +342,7 @@ def run(kernel: Any, arrays: tuple[Any, ...], params: dict[str, Any], matrix: tu
         return None
     try:
         loop, width, scalar_out = compiled(kernel, tuple(widths), tuple(bare), static, tuple(dyn), tuple(strides), sig)
-        out = np.empty((n, width))
+        out = output(n, width)
         bad = _spread(loop, flat, strides, out)
     except MemoryError:
         raise
@@ -350,6 +350,93 @@ def run(kernel: Any, arrays: tuple[Any, ...], params: dict[str, Any], matrix: tu
         _unfusable.add(sig)
         return None
     return (out.reshape(*shape) if scalar_out else out.reshape(*shape, width)), not bad
+
+
+# --- large outputs: memory written before ---------------------------------------------------------
+# Fresh memory costs the kernel's zeroing of each page as much as the loop's own writing of it: the rigid
+# inverse of 10⁶ matrices writes 128 MB, in 10.5 ms into memory written before and 21 ms into fresh memory.
+# So the buffer of a large output is kept in a small pool when its array is dropped, and handed out again
+# for the next output of its size: a buffer is free when nothing but the pool refers to it (every view of
+# it refers to it, NumPy's views of views included).
+_OUTPUT_MIN_BYTES = 8 << 20
+_outputs: list[Any] = []  # oldest first
+_outputs_lock = threading.Lock()
+
+
+def _output_cache_bytes() -> int:
+    """``XYZW_OUTPUT_CACHE_MB`` (0: no pool), by default 1 GiB or an eighth of the memory, the smaller."""
+    text = os.environ.get("XYZW_OUTPUT_CACHE_MB")
+    if text is not None:
+        try:
+            return max(0, int(text)) << 20
+        except ValueError:
+            raise ValueError(f"XYZW_OUTPUT_CACHE_MB must be a whole number of MiB, got {text!r}") from None
+    try:
+        memory = os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES")
+    except (AttributeError, ValueError, OSError):
+        memory = 8 << 30
+    return min(1 << 30, memory // 8)
+
+
+# refcounts tell only where the GIL orders them (CPython with its GIL)
+_OUTPUT_CACHE = _output_cache_bytes() if hasattr(sys, "getrefcount") and getattr(sys, "_is_gil_enabled", lambda: True)() else 0
+
+
+def _refs(i: int) -> int:
+    return sys.getrefcount(_outputs[i])
+
+
+def _unreferenced() -> int:
+    """What :func:`_refs` gives for a pooled buffer that nothing else refers to (measured: how Python counts
+    the references of a call's arguments differs between versions)."""
+    with _outputs_lock:
+        _outputs.append(np.empty(0))
+        try:
+            return _refs(len(_outputs) - 1)
+        finally:
+            _outputs.pop()
+
+
+_UNREFERENCED = _unreferenced()
+
+
+def _free() -> list[int]:
+    """The indices of the pooled buffers that nothing else refers to (no array, no view), oldest first."""
+    return [i for i in range(len(_outputs)) if _refs(i) <= _UNREFERENCED]
+
+
+def output(n: int, width: int) -> Any:
+    """A float64 array ``(n, width)`` for a loop to fill: a pooled buffer of its size that nothing refers to
+    any more, else a new one, pooled when it is large (at most :data:`_OUTPUT_CACHE` bytes, four buffers)."""
+    size = n * width
+    if size * 8 < _OUTPUT_MIN_BYTES or size * 8 > _OUTPUT_CACHE:
+        return np.empty((n, width))
+    with _outputs_lock:
+        free = _free()
+        for i in free:
+            if _outputs[i].size == size:
+                buf = _outputs.pop(i)
+                _outputs.append(buf)  # the most recently used last
+                return buf.reshape(n, width)
+        held, drop = sum(b.nbytes for b in _outputs), list[int]()
+        for i in free:  # the oldest go first, until the new one fits
+            if held + size * 8 <= _OUTPUT_CACHE and len(_outputs) - len(drop) < 4:
+                break
+            drop.append(i)
+            held -= _outputs[i].nbytes
+        for i in reversed(drop):
+            del _outputs[i]
+        buf = np.empty(size)
+        if held + size * 8 <= _OUTPUT_CACHE and len(_outputs) < 4:
+            _outputs.append(buf)
+        return buf.reshape(n, width)
+
+
+def release_outputs() -> None:
+    """Drop the pooled buffers that no array refers to (their memory goes back to the system)."""
+    with _outputs_lock:
+        for i in reversed(_free()):
+            del _outputs[i]
 
 
 # --- the scalar path -----------------------------------------------------------------------------

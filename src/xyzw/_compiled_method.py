@@ -301,14 +301,13 @@ class Maker:
     ``traced`` (:class:`xyzw._value.Traced`) is the kernel's, which :func:`maker` attaches it to."""
 
     def __init__(self, traced: Any, result: type, untagged: tuple[str, ...]) -> None:
-        from ._value import slot_setters
+        from ._value import finite_floats, slot_setters
 
         self.result, self.untagged = result, untagged
-        new, setters = object.__new__, slot_setters(result, "_c", *untagged)
-        finite = _finite_floats
+        new, setters, width = object.__new__, slot_setters(result, "_c", *untagged), sum(traced.sig[1])
 
         def fn(*xs: float) -> Any:
-            if not finite(xs):
+            if finite_floats(xs, width) is None:
                 return None
             obj: Any = new(result)
             setters[0](obj, traced.f(*xs))
@@ -333,11 +332,9 @@ static PyObject *{p}make(PyObject *module, PyObject *const *args, Py_ssize_t nar
         return NULL;
     }}
     double x[{w}];
-    for (Py_ssize_t j = 0; j < {w}; j++) {{
-        x[j] = PyFloat_AsDouble(args[j]);
-        if (x[j] == -1.0 && PyErr_Occurred()) return NULL;
+    if (read_args(args, {w}, x) < 0) return NULL;
+    for (Py_ssize_t j = 0; j < {w}; j++)
         if (x[j] - x[j] != 0.0) Py_RETURN_NONE;  /* inf or NaN: the general path decides */
-    }}
     PyObject *out = compute(x);
     if (out == NULL) return NULL;
     PyObject *obj = {p}result->tp_alloc({p}result, 0);
@@ -373,10 +370,6 @@ static PyObject *bind_{i}(PyObject *module, PyObject *const *args, Py_ssize_t na
         self.fn = self.python
 
 
-def _finite_floats(xs: tuple[float, ...]) -> bool:
-    return all(x - x == 0.0 for x in xs)
-
-
 def maker(traced: Any, result: type, untagged: tuple[str, ...] = ()) -> Maker:
     """The :class:`Maker` of ``result`` by ``traced``'s kernel, compiled with it (one per pair)."""
     for m in traced.methods:
@@ -398,7 +391,7 @@ def _found(cls: type, name: str) -> Any:
 def python_method(cls: type, name: str, methods: list[Method]) -> Any:
     """The Python method ``name`` of ``cls`` behind the compiled ones of ``methods`` bound over it."""
     current = _found(cls, name)
-    by_descriptor = {id(m.descriptor): m for m in methods if getattr(m, "descriptor", None) is not None}
+    by_descriptor = {id(m.descriptor): m for m in methods if isinstance(m, Method) and m.descriptor is not None}
     while id(current) in by_descriptor:
         current = by_descriptor[id(current)].fallback
     return current

@@ -85,16 +85,20 @@ def source(
     return (
         "#define PY_SSIZE_T_CLEAN\n#include <Python.h>\n#include <math.h>\n\n"
         f"static PyObject *compute(const double *x) {{\n    (void)x;\n{body}}}\n\n"
+        # the arguments' doubles: an exact float is read without a call; anything else (an int, a NumPy
+        # scalar) converts or raises (-1)
+        "static int read_args(PyObject *const *args, Py_ssize_t n, double *x) {\n"
+        "    for (Py_ssize_t i = 0; i < n; i++) {\n"
+        "        if (PyFloat_CheckExact(args[i])) x[i] = PyFloat_AS_DOUBLE(args[i]);\n"
+        "        else if ((x[i] = PyFloat_AsDouble(args[i])) == -1.0 && PyErr_Occurred()) return -1;\n"
+        "    }\n    return 0;\n}\n\n"
         "static PyObject *f(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {\n"
         f"    if (nargs != {n}) {{\n"
         f'        PyErr_Format(PyExc_TypeError, "a compiled kernel takes {n} numbers, got %zd", nargs);\n'
         "        return NULL;\n    }\n"
         f"    double x[{max(n, 1)}];\n"
-        f"    for (Py_ssize_t i = 0; i < {n}; i++) {{\n"
-        # an exact float is read without a call; anything else (an int, a NumPy scalar) converts or raises
-        "        if (PyFloat_CheckExact(args[i])) x[i] = PyFloat_AS_DOUBLE(args[i]);\n"
-        "        else if ((x[i] = PyFloat_AsDouble(args[i])) == -1.0 && PyErr_Occurred()) return NULL;\n"
-        "    }\n    return compute(x);\n}\n\n"
+        f"    if (read_args(args, {n}, x) < 0) return NULL;\n"
+        "    return compute(x);\n}\n\n"
         f"{code}"
         'static PyMethodDef methods[] = {{"f", (PyCFunction)(void (*)(void))f, METH_FASTCALL, NULL}, '
         f"{entries}{{NULL, NULL, 0, NULL}}}};\n"

@@ -382,7 +382,8 @@ class Traced:
     The kernel is traced on the first call (:func:`xyzw._fused.scalar_function`) into one plain-Python
     function, which :mod:`xyzw._compiled_scalar` replaces by the compiled one once that is ready; a kernel
     that does not trace is called as it is. ``methods`` (:class:`xyzw._compiled_method.Method`, the
-    methods of single values that run this kernel) are compiled with it and put in place then too.
+    methods of single values that run this kernel, and :class:`xyzw._compiled_method.Maker`, the values it
+    makes) are compiled with it and put in place then too.
     """
 
     __slots__ = ("f", "methods", "sig")

@@ -26,7 +26,19 @@ from ._compiled_method import Method
 from ._kernels import affine as _aff
 from ._kernels import mat as _mat
 from ._kernels import num
-from ._value import Lazy, apply, apply_traced, array_repr, call, call_checking, readonly, slot_setters, traced, wider
+from ._value import (
+    Lazy,
+    apply,
+    apply_traced,
+    array_repr,
+    call,
+    call_checking,
+    finite_floats,
+    readonly,
+    slot_setters,
+    traced,
+    wider,
+)
 from .errors import FrameMismatchError, NotARotationError, ShapeError, SingularMatrixError, XyzwError, format_indices
 from .rotation import Rotation
 from .vector import Homogeneous, Normal, Point, Vector, plain3, single3
@@ -317,8 +329,9 @@ class Transform(Lazy):
         Any other last row raises ``XyzwError`` (a ``ValueError``): projective
         matrices belong to :class:`xyzw.Projection`. The row is checked to 8·eps.
         """
-        if type(m) is np.ndarray and m.shape == (4, 4) and m.dtype == np.float64:
-            one = _one_matrix(m.ravel().tolist())
+        c = finite_floats(m.ravel(), 16) if type(m) is np.ndarray and m.shape == (4, 4) else None
+        if c is not None:  # one finite float64 matrix: its floats decide, where they can
+            one = _one_matrix(c)
             if one is not None:
                 return one
         a = _checks.float_array(m, "m", (4, 4))
@@ -623,13 +636,12 @@ def _device(a: Any) -> Any:
     return array_api_compat.device(a)
 
 
-def _one_matrix(c: list[float]) -> Transform | None:
-    """:meth:`Transform.from_matrix` of one float64 matrix's 16 floats when they are finite, the last row is
-    ``0 0 0 1`` to its tolerance and the floats decide the kind (:func:`_kind_of_one`); else None."""
-    s = sum(c)
+def _one_matrix(c: tuple[float, ...]) -> Transform | None:
+    """:meth:`Transform.from_matrix` of one float64 matrix's 16 finite floats when the last row is ``0 0 0 1``
+    to its tolerance and the floats decide the kind (:func:`_kind_of_one`); else None."""
     tol = _TOL8
-    if s - s != 0.0 or abs(c[12]) > tol or abs(c[13]) > tol or abs(c[14]) > tol or abs(c[15] - 1.0) > tol:
-        return None  # the general path raises, or (a finite sum that overflowed) takes it
+    if abs(c[12]) > tol or abs(c[13]) > tol or abs(c[14]) > tol or abs(c[15] - 1.0) > tol:
+        return None  # the general path raises
     fixed = (*c[:12], 0.0, 0.0, 0.0, 1.0)
     kind = _kind_of_one(fixed)
     return None if kind is None else Transform._trusted(fixed, kind)

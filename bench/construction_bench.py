@@ -20,7 +20,8 @@ import timeit
 import numpy as np
 
 import xyzw as xw
-from xyzw import _compiled_scalar, _value
+from xyzw.backend import compiled_scalar as _compiled_scalar
+from xyzw.backend import dispatch as _value
 
 # each peer: the modules its statements use (namespace name -> module) and its statement per row
 PEERS = {

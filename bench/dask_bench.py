@@ -7,7 +7,7 @@ The cluster is processes on this machine (``--workers``, one thread each).
 In memory, each run generates the points chunk by chunk, transforms them and
 reduces them to a sum, so nothing is ever whole; the generation alone is timed
 too, and the transform's own rate is what the transform adds to it. Peak memory
-is each worker process's resident set, sampled every 50 ms (``xyzw.chunked.PeakMemory``).
+is each worker process's resident set, sampled every 50 ms (``xyzw.apps.chunked.PeakMemory``).
 """
 
 from __future__ import annotations
@@ -59,7 +59,7 @@ def _measure(args: argparse.Namespace, client: object, address: str) -> None:
     import dask.array as da
 
     import xyzw as xw
-    from xyzw import chunked
+    from xyzw.apps import chunked
 
     T = xw.Transform.from_trs(translation=[1.0, 2.0, 3.0], rotation=xw.Rotation.from_rotvec([0.3, -0.2, 0.9]))
     n, chunk = args.points, args.chunk

@@ -10,7 +10,7 @@ import time
 import numpy as np
 
 import xyzw as xw
-from xyzw import render
+from xyzw.apps import render
 
 
 def main() -> None:

@@ -29,7 +29,7 @@ mm.flush()
 
 _RUN = """
 import resource, sys
-from xyzw.cli import main
+from xyzw.apps.cli import main
 rc = main({argv!r})
 print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)
 sys.exit(rc)

@@ -12,7 +12,9 @@ from __future__ import annotations
 import numpy as np
 
 import xyzw as xw
-from xyzw import _compiled_scalar, _fused, _value
+from xyzw.backend import compiled_scalar as _compiled_scalar
+from xyzw.backend import dispatch as _value
+from xyzw.backend import fused as _fused
 
 
 def _q(r):
@@ -113,7 +115,7 @@ def register_impls(pb):
             table, ns = _scalar(s)
             stmt, canon = table[op]
             # warm-up, as numba's compilation is not timed either: a kernel that the scalar path compiles
-            # (xyzw._compiled_scalar) is built, or loaded from the cache, after it has run often enough
+            # (xyzw.backend.compiled_scalar) is built, or loaded from the cache, after it has run often enough
             code = compile(stmt, "<scalar>", "eval")
             for _ in range(_value.COMPILE_AFTER + 1):
                 eval(code, ns)

@@ -11,7 +11,7 @@ SCRIPT = """
 import json, sys
 import numpy as np
 import xyzw as xw
-from xyzw import _fused
+from xyzw.backend import fused as _fused
 r = xw.Rotation.from_quat_wxyz([0.9, 0.1, 0.2, 0.3])
 v = np.random.default_rng(0).standard_normal((30_000, 3))
 v[7] = np.nan if len(sys.argv) > 1 else v[7]

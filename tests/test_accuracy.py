@@ -17,7 +17,7 @@ from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation as SR
 
 import xyzw as xw
-from xyzw._kernels import num, vec
+from xyzw.kernels import num, vec
 
 EPS = np.finfo(np.float64).eps
 LD = np.longdouble

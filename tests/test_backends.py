@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import xyzw as xw
-from xyzw._kernels import affine, camera, mat, num, projection, quat, vec
+from xyzw.kernels import affine, camera, mat, num, projection, quat, vec
 
 xp = pytest.importorskip("array_api_strict")
 
@@ -241,7 +241,7 @@ def test_sympy_reproduces_the_course_formulas():
 
 def use_backend(monkeypatch, name):
     """Run the fused loops on ``name`` ("numba" or "c", the C compiler's loops), or skip where it is missing."""
-    from xyzw import _fused
+    from xyzw.backend import fused as _fused
 
     monkeypatch.setitem(_fused._state, "backend", name)
     if _fused.backend() != name:
@@ -255,7 +255,7 @@ _LIBM_ONLY = ("sin(", "cos(", "tan(", "exp(", "log(", "pow(", "atan2(", "hypot("
 @pytest.mark.parametrize("backend", ["numba", "c"])
 @pytest.mark.parametrize("name", sorted(KERNELS))
 def test_fused_loops_agree_with_the_component_path(name, backend, monkeypatch):
-    from xyzw import _fused
+    from xyzw.backend import fused as _fused
 
     use_backend(monkeypatch, backend)
     kernel, specs = KERNELS[name]
@@ -304,7 +304,7 @@ def flatten_n(res, n):
 
 @pytest.mark.parametrize("backend", ["numba", "c"])
 def test_public_operations_agree_fused_and_unfused(backend, monkeypatch):
-    from xyzw import _fused
+    from xyzw.backend import fused as _fused
 
     use_backend(monkeypatch, backend)
 
@@ -329,7 +329,7 @@ def test_public_operations_agree_fused_and_unfused(backend, monkeypatch):
 
 def test_fused_path_falls_back_when_it_cannot_compile(monkeypatch, tmp_path):
     pytest.importorskip("numba")
-    from xyzw import _fused
+    from xyzw.backend import fused as _fused
 
     def broken(*args, **kwargs):
         raise RuntimeError("no compiler today")
@@ -344,7 +344,7 @@ def test_fused_path_falls_back_when_it_cannot_compile(monkeypatch, tmp_path):
 
 @pytest.mark.parametrize("name", sorted(KERNELS))
 def test_blocked_path_agrees_bit_for_bit_with_the_whole_array_path(name):
-    from xyzw import _lift
+    from xyzw.backend import lift as _lift
 
     kernel, specs = KERNELS[name]
     n = 2 * _lift.BLOCK + 17  # two full blocks and a short one
@@ -376,7 +376,7 @@ def test_blocked_path_agrees_bit_for_bit_with_the_whole_array_path(name):
 
 
 def test_blocked_public_operations_match_the_whole_array_path(monkeypatch):
-    from xyzw import _lift
+    from xyzw.backend import lift as _lift
 
     n = 3 * _lift.BLOCK + 5
     r = xw.Rotation.random(n, rng=8)
@@ -423,7 +423,7 @@ def test_fused_loops_are_vectorised(kernel, reference, monkeypatch):
     pytest.importorskip("numba")
     import platform
 
-    from xyzw import _fused
+    from xyzw.backend import fused as _fused
 
     use_backend(monkeypatch, "numba")
 
@@ -450,7 +450,8 @@ def test_large_batches_run_in_spans_that_agree_with_one_loop(monkeypatch):
     """Batches past XYZW_FUSED_PARALLEL_MIN run the same loop over several threads, bit for bit: a native
     loop's threads claim chunks as they go, numba's own function runs one span per thread."""
     pytest.importorskip("numba")
-    from xyzw import _fused, _lift
+    from xyzw.backend import fused as _fused
+    from xyzw.backend import lift as _lift
 
     q = np.random.default_rng(13).standard_normal((30_001, 4))
     one = np.asarray(_fused.run(quat.mul, (q, q[:1]), {})[0])
@@ -503,11 +504,11 @@ def test_threads_claim_every_chunk_once():
     import ctypes
     import threading
 
-    from xyzw import _fused
+    from xyzw.backend import fused as _fused
 
     claimed, lock = [], threading.Lock()
 
-    def fake(*args):  # the C function's protocol (xyzw._native.chunks_source), in Python
+    def fake(*args):  # the C function's protocol (xyzw.backend.native.chunks_source), in Python
         *_pointers, n, counter, chunk = args
         value = ctypes.c_int64.from_address(counter)
         bad = 0
@@ -562,7 +563,7 @@ def test_fused_path_without_the_vector_math_source(monkeypatch):
     pytest.importorskip("numba")
     import inspect
 
-    from xyzw import _fused
+    from xyzw.backend import fused as _fused
 
     def unreadable(obj):
         raise OSError("no source")

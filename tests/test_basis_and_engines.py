@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 import xyzw as xw
-from xyzw import conventions as cv
+from xyzw.interop import conventions as cv
 
 COURSE_BASIS = [(1, 0, -1), (2, 1, -1), (-2, 1, 4)]
 

@@ -13,8 +13,9 @@ import sys
 import numpy as np
 import pytest
 
-from xyzw import _fused, _native
-from xyzw._kernels import affine, mat, num, quat
+from xyzw.backend import fused as _fused
+from xyzw.backend import native as _native
+from xyzw.kernels import affine, mat, num, quat
 
 from . import fused_script
 
@@ -141,7 +142,7 @@ def test_which_c_loops_run_in_tiles():
     ids=["normalize", "mul", "compose", "from_rotvec"],
 )
 def test_tiled_and_direct_c_loops_give_the_same_bits(kernel, widths, strides, tmp_path):
-    from xyzw._trace import Tracer, trace
+    from xyzw.backend.trace import Tracer, trace
 
     prog, names, out = trace(kernel, widths, (False,) * len(widths), {})
     outs = out if isinstance(out, tuple) else (out,)

@@ -15,7 +15,7 @@ import xyzw as xw
 
 
 def run(*args, stdin=None, cwd=None):
-    return subprocess.run([sys.executable, "-m", "xyzw.cli", *args], capture_output=True, text=True, timeout=300, input=stdin, cwd=cwd)
+    return subprocess.run([sys.executable, "-m", "xyzw.apps.cli", *args], capture_output=True, text=True, timeout=300, input=stdin, cwd=cwd)
 
 
 def test_demo_writes_the_scene_and_the_animation(tmp_path):
@@ -203,7 +203,7 @@ def test_killed_midway_leaves_no_partial_output(tmp_path):
     np.save(tmp_path / "in.npy", pts)
     before = (tmp_path / "in.npy").read_bytes()
     proc = subprocess.Popen(
-        [sys.executable, "-m", "xyzw.cli", "transform", str(tmp_path / "in.npy"), str(tmp_path / "out.csv"), "--scale", "2", "--chunk", "2000"],
+        [sys.executable, "-m", "xyzw.apps.cli", "transform", str(tmp_path / "in.npy"), str(tmp_path / "out.csv"), "--scale", "2", "--chunk", "2000"],
         stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
     )  # fmt: skip
     deadline = time.time() + 60

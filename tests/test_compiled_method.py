@@ -1,4 +1,4 @@
-"""Operations on single values as compiled C methods (xyzw._compiled_method): the Python method's results."""
+"""Operations on single values as compiled C methods (xyzw.backend.compiled_method): the Python method's results."""
 
 from __future__ import annotations
 
@@ -15,8 +15,12 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import xyzw as xw
-from xyzw import _compiled_method, _compiled_scalar, _value, transform
-from xyzw._kernels import affine
+from xyzw.backend import compiled_method as _compiled_method
+from xyzw.backend import compiled_scalar as _compiled_scalar
+from xyzw.backend import dispatch as _value
+from xyzw.kernels import affine
+from xyzw.types import rotation as rotation_module
+from xyzw.types import transform
 
 from .strategies import rotations, transforms
 from .test_compiled_scalar import run_script
@@ -229,7 +233,7 @@ def test_one_euler_triple_is_made_in_c_as_the_general_path_makes_it(seq, frame):
     general path's floats bit for bit (signs of zeros too), untagged, and the same error for NaN and inf."""
     e = np.array([0.1, -0.2, 0.3])
     xw.Rotation.from_euler(e, seq, frame=frame)  # registers the convention's maker
-    make = xw.rotation._EULER_ONE[(seq, frame)]
+    make = rotation_module._EULER_ONE[(seq, frame)]
     assert isinstance(make, _compiled_method.Maker)
     for _ in range(_value.COMPILE_AFTER + 1):
         xw.Rotation.from_euler(e, seq, frame=frame)
@@ -262,7 +266,7 @@ def test_a_method_rule_is_checked():
 
 
 def _python_function(traced):
-    from xyzw._fused import scalar_function
+    from xyzw.backend.fused import scalar_function
 
     kernel, widths, static, dyn = traced.sig
     return scalar_function(kernel, widths, (False,) * len(widths), static, dyn)
@@ -272,7 +276,7 @@ _SCRIPT = textwrap.dedent(
     """
     import json, sys
     import xyzw as xw
-    from xyzw import _compiled_scalar
+    from xyzw.backend import compiled_scalar as _compiled_scalar
     T = xw.Transform.from_rotation_z(0.25)
     kinds = []
     for _ in range(int(sys.argv[1])):

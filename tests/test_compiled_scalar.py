@@ -1,4 +1,4 @@
-"""Single values through compiled kernels (xyzw._compiled_scalar): a traced kernel as one C function."""
+"""Single values through compiled kernels (xyzw.backend.compiled_scalar): a traced kernel as one C function."""
 
 from __future__ import annotations
 
@@ -15,8 +15,11 @@ import numpy as np
 import pytest
 
 import xyzw as xw
-from xyzw import _compiled_scalar, _fused, _native, _value
-from xyzw._kernels import mat, num, quat
+from xyzw.backend import compiled_scalar as _compiled_scalar
+from xyzw.backend import dispatch as _value
+from xyzw.backend import fused as _fused
+from xyzw.backend import native as _native
+from xyzw.kernels import mat, num, quat
 
 from .test_backends import KERNELS, make
 
@@ -128,8 +131,9 @@ _SCRIPT = textwrap.dedent(
     """
     import json, sys
     import numpy as np
-    from xyzw import _compiled_scalar, _value
-    from xyzw._kernels import quat
+    from xyzw.backend import compiled_scalar as _compiled_scalar
+    from xyzw.backend import dispatch as _value
+    from xyzw.kernels import quat
     t = _value.traced(quat.to_matrix, (4,))
     q = (0.5, 0.5, -0.5, 0.5)
     kinds = []
@@ -210,7 +214,7 @@ def test_one_matrix_inverse_through_the_compiled_kernel():
     ms = [rng.standard_normal((n, n)) for n in (2, 3, 4) for _ in range(3)] + [np.diag([2.0, 4.0, 5.0, 0.5])]
     python = [xw.linalg.inverse(m) for m in ms]  # the batch path gives the same numbers:
     assert all(np.array_equal(p, xw.linalg.inverse(m[None])[0]) for p, m in zip(python, ms, strict=True))
-    from xyzw import linalg
+    from xyzw.arrays import linalg
 
     for n in (2, 3, 4):
         _warm(linalg._ONE_INVERSE[n], *np.eye(n).ravel().tolist())
@@ -224,7 +228,7 @@ def test_one_matrix_inverse_through_the_compiled_kernel():
 
 
 def test_one_rotation_matrix_through_the_compiled_kernel():
-    from xyzw import rotation
+    from xyzw.types import rotation
 
     rs = xw.Rotation.random(5, rng=np.random.default_rng(3))
     want = rs.as_matrix()
@@ -260,7 +264,7 @@ SEQUENCES = ["XYZ", "XZY", "YXZ", "YZX", "ZXY", "ZYX", "XYX", "XZX", "YXY", "YZY
 
 @pytest.mark.parametrize("frame", ["intrinsic", "extrinsic"])
 def test_one_euler_triple_through_the_compiled_kernel(frame):
-    from xyzw import euler
+    from xyzw.types import euler
 
     angles = np.random.default_rng(11).uniform(-4, 4, (4, 3))
     for seq in SEQUENCES:
@@ -282,8 +286,8 @@ def test_one_euler_triple_through_the_compiled_kernel(frame):
 
 
 def test_one_transform_product_through_the_compiled_kernel():
-    from xyzw import transform
-    from xyzw._kernels import affine
+    from xyzw.kernels import affine
+    from xyzw.types import transform
 
     rng = np.random.default_rng(5)
     pairs = [
@@ -324,8 +328,8 @@ def test_a_bad_compile_threshold_is_refused_by_name():
 
 def test_one_slerp_and_one_look_at_through_the_compiled_kernels():
     """The kernels on Python floats give what the compiled functions behind the public calls give."""
-    from xyzw import camera, rotation
-    from xyzw._kernels import camera as cam
+    from xyzw.kernels import camera as cam
+    from xyzw.types import camera, rotation
 
     _warm(rotation._SLERP_ONE, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.5)
     _warm(camera._SIN_BETWEEN, 0.0, 0.0, -1.0, 0.0, 1.0, 0.0)

@@ -8,7 +8,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import xyzw as xw
-from xyzw import transform
+from xyzw.types import transform
 
 from .strategies import rotations
 

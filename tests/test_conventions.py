@@ -202,7 +202,7 @@ def test_viewport_origin_is_top_left_with_y_down():
 
 
 def test_engine_handedness_equation():
-    from xyzw import conventions as cv
+    from xyzw.interop import conventions as cv
 
     for c in cv.ALL:
         ru = np.cross(c.right, c.up)

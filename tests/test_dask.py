@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 import xyzw as xw
-from xyzw import chunked
+from xyzw.apps import chunked
 
 da = pytest.importorskip("dask.array")
 dask = pytest.importorskip("dask")
@@ -23,7 +23,7 @@ def _points(n, chunk, seed=3):
 @pytest.mark.parametrize("op", ["apply_points", "rotation_apply", "apply_normals", "compose"])
 def test_operations_are_lazy_with_one_fused_task_per_chunk(monkeypatch, op):
     pytest.importorskip("numba")
-    from xyzw import _fused
+    from xyzw.backend import fused as _fused
 
     pts = _points(200_000, 50_000)
     fused_calls = []
@@ -103,7 +103,7 @@ def test_local_cluster_transforms_1e8_points_in_chunks():
 
 
 def _run_cli(*args):
-    return subprocess.run([sys.executable, "-m", "xyzw.cli", *args], capture_output=True, text=True, timeout=300)
+    return subprocess.run([sys.executable, "-m", "xyzw.apps.cli", *args], capture_output=True, text=True, timeout=300)
 
 
 def test_cli_transform_with_dask_matches_the_streaming_path(tmp_path):
@@ -143,7 +143,7 @@ def test_cli_dask_errors_are_one_line(tmp_path):
 
 
 def test_chunked_reader_checks_like_the_streaming_reader(tmp_path):
-    from xyzw.io import FileFormatError
+    from xyzw.apps.io import FileFormatError
 
     good = tmp_path / "p.npy"
     np.save(good, np.zeros((10, 3)))

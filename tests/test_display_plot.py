@@ -36,7 +36,7 @@ def plt():
 
 
 def test_plots_return_axes_and_draw(plt, tmp_path):
-    from xyzw import plot
+    from xyzw.apps import plot
 
     T = xw.Transform.from_translation([1, 0, 0]) @ xw.Transform.from_rotation_z(0.5)
     ax = plot.frame(T, label="T")

@@ -10,9 +10,9 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 import xyzw as xw
-from xyzw import io as xio
-from xyzw.expr import ExpressionError, parse, parse_number
-from xyzw.testing import rotations, transforms
+from xyzw.apps import io as xio
+from xyzw.interop.expr import ExpressionError, parse, parse_number
+from xyzw.interop.testing import rotations, transforms
 
 K = xw.TransformKind
 BUDGET = settings().max_examples  # the profile's budget: 60 in CI, 5000 with XYZW_HYPOTHESIS_PROFILE=long

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 import xyzw as xw
-from xyzw import conventions as cv
+from xyzw.interop import conventions as cv
 
 rng = np.random.default_rng(5)
 A = rng.uniform(-1.2, 1.2, (50, 3))

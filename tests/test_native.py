@@ -62,7 +62,7 @@ def test_a_damaged_library_is_rebuilt(tmp_path):
 
 
 def test_libraries_are_kept_per_cpu(monkeypatch):
-    from xyzw import _native
+    from xyzw.backend import native as _native
 
     monkeypatch.setattr(_native, "_tag", [])
     here = _native.tag()
@@ -76,8 +76,8 @@ def test_libraries_are_kept_per_cpu(monkeypatch):
 
 
 def test_a_native_loop_refuses_arrays_it_would_read_out_of_bounds():
-    from xyzw import _fused
-    from xyzw._kernels import quat
+    from xyzw.backend import fused as _fused
+    from xyzw.kernels import quat
 
     loop, width, _ = _fused.compiled(quat.normalize, (4,), (False,), {}, (), (1,))
     if not loop.native:

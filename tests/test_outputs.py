@@ -1,4 +1,4 @@
-"""The pool of large outputs (xyzw._fused.output): a buffer is handed out again only once nothing refers to it."""
+"""The pool of large outputs (xyzw.backend.fused.output): a buffer is handed out again only once nothing refers to it."""
 
 from __future__ import annotations
 
@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 import xyzw as xw
-from xyzw import _fused
-from xyzw._kernels import quat
+from xyzw.backend import fused as _fused
+from xyzw.kernels import quat
 
 pytestmark = pytest.mark.skipif(not _fused.available(), reason="no fused backend (numba or a C compiler)")
 

@@ -2,8 +2,8 @@ import numpy as np
 import pytest
 
 import xyzw as xw
-from xyzw import render
-from xyzw.render import pipeline as pl
+from xyzw.apps import render
+from xyzw.apps.render import pipeline as pl
 
 W, H = 80, 60
 

@@ -13,7 +13,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import xyzw as xw
-from xyzw._kernels import num, quat, vec
+from xyzw.kernels import num, quat, vec
 
 _SIDES = st.sampled_from(["f64", "f32", "int", "float", "bool", "f64-short"])
 
@@ -119,7 +119,7 @@ def test_normalised_rotations_agree_with_the_scalar_path_and_the_fused_loops():
     seed=st.integers(0, 2**32 - 1),
 )
 def test_the_one_pass_finiteness_test_never_passes_a_non_finite_entry(n, dtype, bad, strided, seed):
-    from xyzw import _checks
+    from xyzw.backend import checks as _checks
 
     rng = np.random.default_rng(seed)
     a = rng.standard_normal((n, 3)).astype(dtype)
@@ -158,7 +158,7 @@ def test_inverses_of_scaled_and_unscaled_batches_agree_with_single_matrices(scal
 
 def test_a_result_never_shares_memory_with_the_input():
     """A select that returns one of its sides must not hand the caller's own array back as a result."""
-    from xyzw import _value
+    from xyzw.backend import dispatch as _value
 
     def first_unless_negative(v):
         return num.where(v[0] < -1e300, 0.0 * v[1], v[0])  # the condition holds nowhere: v[0] itself

@@ -8,7 +8,8 @@ import numpy as np
 import pytest
 
 import xyzw as xw
-from xyzw import basis, conventions, linalg, vec
+from xyzw.arrays import basis, linalg, vec
+from xyzw.interop import conventions
 
 R3 = np.array([[0.36, 0.48, -0.8], [-0.8, 0.6, 0.0], [0.48, 0.64, 0.6]])
 CAM = xw.Camera.look_at([3.0, 2, 1], [0, 0, 0], [0, 1, 0], forward="-z")

@@ -3,7 +3,7 @@
 import pytest
 
 sp = pytest.importorskip("sympy")
-from xyzw import symbolic as s  # noqa: E402
+from xyzw.interop import symbolic as s  # noqa: E402
 
 
 def zero(e):

@@ -7,7 +7,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from xyzw import _vector_math as vm
+from xyzw.backend import vector_math as vm
 
 finite = st.floats(allow_nan=False, allow_infinity=False)
 

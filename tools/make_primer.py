@@ -14,7 +14,7 @@ from pathlib import Path
 SECTIONS: list[tuple[str, str, list[str]]] = [
     (
         "Setting up",
-        "Symbols come from `xyzw.symbolic`; every operation below runs the same kernel as the numeric types.",
+        "Symbols come from `xyzw.interop.symbolic`; every operation below runs the same kernel as the numeric types.",
         ["import sympy as sp", "from xyzw import symbolic as s"],
     ),
     (

@@ -19,7 +19,7 @@ import mpmath
 import numba
 import numpy as np
 
-from xyzw import _vector_math as vm
+from xyzw.backend import vector_math as vm
 
 
 def main() -> None:

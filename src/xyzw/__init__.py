@@ -8,10 +8,17 @@ Point([1., 2., 8.])
 
 from __future__ import annotations
 
-from . import basis, conventions, display, euler, expr, linalg, testing, vec
-from ._fused import set_fused
-from .camera import Camera, Frustum, Projection, Viewport, project, unproject
-from .errors import (
+import importlib
+import importlib.abc
+import importlib.machinery
+import importlib.util
+import sys
+from types import ModuleType
+from typing import Any
+
+from xyzw.arrays import basis, linalg, vec
+from xyzw.backend.fused import set_fused
+from xyzw.errors import (
     DegenerateInputError,
     FrameMismatchError,
     NonFiniteError,
@@ -21,17 +28,73 @@ from .errors import (
     SingularMatrixError,
     XyzwError,
 )
-from .euler import Euler, wrap_angle
-from .frames import FrameGraph, UnknownFrameError
-from .quaternion import Quaternion
-from .rotation import Rotation
-from .transform import Decomposition, Transform, TransformKind
-from .vector import Homogeneous, Normal, Point, Vector
+from xyzw.interop import conventions, display, expr, frames, testing
+from xyzw.interop.frames import FrameGraph, UnknownFrameError
+from xyzw.types import euler
+from xyzw.types.camera import Camera, Frustum, Projection, Viewport, project, unproject
+from xyzw.types.euler import Euler, wrap_angle
+from xyzw.types.quaternion import Quaternion
+from xyzw.types.rotation import Rotation
+from xyzw.types.transform import Decomposition, Transform, TransformKind
+from xyzw.types.vector import Homogeneous, Normal, Point, Vector
+
+# The public modules keep their names (``xyzw.linalg``, ``xyzw.render``, ...) while the code lives in the
+# layer folders: each name is the layer's module itself, not a copy. Apps load on first use.
+_PUBLIC_MODULES = {
+    "basis": "xyzw.arrays.basis",
+    "linalg": "xyzw.arrays.linalg",
+    "vec": "xyzw.arrays.vec",
+    "euler": "xyzw.types.euler",
+    "conventions": "xyzw.interop.conventions",
+    "display": "xyzw.interop.display",
+    "expr": "xyzw.interop.expr",
+    "frames": "xyzw.interop.frames",
+    "symbolic": "xyzw.interop.symbolic",
+    "testing": "xyzw.interop.testing",
+    "chunked": "xyzw.apps.chunked",
+    "cli": "xyzw.apps.cli",
+    "demo": "xyzw.apps.demo",
+    "io": "xyzw.apps.io",
+    "plot": "xyzw.apps.plot",
+    "render": "xyzw.apps.render",
+}
+
+
+class _Alias(importlib.abc.MetaPathFinder, importlib.abc.Loader):
+    """``import xyzw.render`` gives the module ``xyzw.apps.render`` (one module under two names)."""
+
+    def find_spec(self, fullname: str, path: Any = None, target: Any = None) -> importlib.machinery.ModuleSpec | None:
+        prefix, _, name = fullname.rpartition(".")
+        if prefix != __name__ or name not in _PUBLIC_MODULES:
+            return None
+        return importlib.util.spec_from_loader(fullname, self)
+
+    def create_module(self, spec: importlib.machinery.ModuleSpec) -> ModuleType:
+        module = importlib.import_module(_PUBLIC_MODULES[spec.name.rpartition(".")[2]])
+        spec.loader_state = module.__spec__  # the import system sets the alias's spec: put the module's back
+        return module
+
+    def exec_module(self, module: ModuleType) -> None:
+        if module.__spec__ is not None:  # already run, under its own name
+            module.__spec__ = module.__spec__.loader_state
+
+
+sys.meta_path.append(_Alias())
+for _name, _target in _PUBLIC_MODULES.items():
+    if _target in sys.modules:
+        sys.modules.setdefault(f"{__name__}.{_name}", sys.modules[_target])
+
+
+def __getattr__(name: str) -> Any:
+    if name in _PUBLIC_MODULES:
+        return importlib.import_module(f"{__name__}.{name}")
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
 
 __version__ = "0.1.0"
 
 if "jax" in __import__("sys").modules:  # values as pytrees from the start (otherwise on the first JAX array)
-    from ._pytree import register_jax as _register_jax
+    from xyzw.backend.pytree import register_jax as _register_jax
 
     _register_jax()
 
@@ -65,6 +128,7 @@ __all__ = [
     "display",
     "euler",
     "expr",
+    "frames",
     "linalg",
     "project",
     "set_fused",

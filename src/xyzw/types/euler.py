@@ -1,0 +1,220 @@
+"""Euler angles: any of the 12 sequences, intrinsic or extrinsic (API §5).
+
+``Euler(angles, seq, *, frame)``: ``angles[..., i]`` turns about axis ``seq[i]``
+in the order i = 0, 1, 2.
+
+- ``frame="intrinsic"`` (about the body axes, which move):  R = R₀(a₀) R₁(a₁) R₂(a₂)
+- ``frame="extrinsic"`` (about the fixed axes):             R = R₂(a₂) R₁(a₁) R₀(a₀)
+
+The two describe the same rotation when the sequence and the angles are
+reversed. ``seq`` is case-insensitive: case never encodes the frame, and the
+frame has no default.
+
+>>> import numpy as np, xyzw as xw
+>>> e = xw.Euler.heading_pitch_bank(np.pi / 2, 0.0, 0.0)
+>>> (e.to_rotation() @ xw.Vector(0, 0, 1)).array.round(12)
+array([1., 0., 0.])
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from xyzw.arrays import format as _format
+from xyzw.backend import checks as _checks
+from xyzw.backend import lift as _lift
+from xyzw.backend.dispatch import call
+from xyzw.backend.pytree import pytree
+from xyzw.backend.values import Lazy, array_repr, finite_floats, readonly, slot_setters
+from xyzw.errors import ShapeError
+from xyzw.kernels import num
+from xyzw.kernels import quat as _q
+from xyzw.types import rotation as _rotation_module
+from xyzw.types.rotation import (  # noqa: F401 - lock_tolerance, parse_seq and parse_frame are xw.euler's too
+    FRAMES,
+    Rotation,
+    lock_tolerance,
+    one_triple,
+    parse_frame,
+    parse_seq,
+)
+from xyzw.types.rotation import euler_to_quat as _euler_to_quat
+
+
+@pytree(leaves=("angles",), static=("seq", "frame", "_axes"))
+class Euler(Lazy):
+    """A batch of Euler-angle triples with their sequence and frame.
+
+    Invariant: ``angles.shape == (*shape, 3)``; ``seq`` upper-case. One
+    float64 triple keeps its angles as Python floats (the scalar path).
+    """
+
+    __slots__ = ("_axes", "frame", "seq")
+    seq: str
+    frame: str
+    _axes: tuple[int, int, int]
+    TRAILING = (3,)
+
+    def __init__(self, angles: Any, seq: str, *, frame: str) -> None:
+        s, axes = parse_seq(seq)
+        f = parse_frame(frame)
+        c = finite_floats(angles, 3)
+        _set_seq(self, s)
+        _set_frame(self, f)
+        _set_axes(self, axes)
+        # one finite float64 triple: its floats (the array is made when asked for)
+        self._store(c if c is not None else _checks.float_array(angles, "angles", (3,)))
+
+    @classmethod
+    def _trusted(cls, angles: Any, seq: str, frame: str) -> Euler:
+        obj = object.__new__(cls)
+        s, axes = parse_seq(seq)
+        obj._store(readonly(angles))
+        _set_seq(obj, s)
+        _set_frame(obj, frame)
+        _set_axes(obj, axes)
+        return obj
+
+    @property
+    def angles(self) -> Any:
+        """The angles ``(*shape, 3)`` in radians (read-only)."""
+        return self._data()
+
+    @classmethod
+    def heading_pitch_bank(cls, heading: Any, pitch: Any, bank: Any) -> Euler:
+        """Intrinsic ``"YXZ"``: heading about the vertical y, pitch about the body
+        lateral x, bank about the body longitudinal z (the course's sensible order)."""
+        return cls(_stack3(heading, pitch, bank), "YXZ", frame="intrinsic")
+
+    @classmethod
+    def yaw_pitch_roll(cls, yaw: Any, pitch: Any, roll: Any) -> Euler:
+        """Intrinsic ``"ZYX"`` (aerospace / ROS RPY read from yaw): yaw about z, pitch about y, roll about x."""
+        return cls(_stack3(yaw, pitch, roll), "ZYX", frame="intrinsic")
+
+    @property
+    def proper(self) -> bool:
+        """True for the symmetric (proper Euler) sequences such as ZXZ; False for Tait–Bryan."""
+        return self.seq[0] == self.seq[2]
+
+    def _repr_latex_(self) -> str | None:
+        if self.shape != ():
+            return None
+        a = np.degrees(np.asarray(self.angles, dtype=float))
+        names = ", ".join(f"\theta_{{{ax}}} = {_format.fmt(v, 6)}^\\circ" for ax, v in zip(self.seq, a, strict=True))
+        return f"$$\text{{{self.frame} {self.seq}}}: {names}$$"
+
+    def _repr_html_(self) -> str | None:
+        return _format.html_batch("Euler", self.shape, self.angles)
+
+    def __repr__(self) -> str:
+        return array_repr("Euler", self.angles, f", seq={self.seq!r}, frame={self.frame!r}")
+
+    def __getitem__(self, index: Any) -> Euler:
+        if not self.shape:
+            raise IndexError("a single Euler triple (batch shape ()) cannot be indexed")
+        if not isinstance(index, tuple):
+            index = (index,)
+        return Euler._trusted(self.angles[(*index, Ellipsis, slice(None))], self.seq, self.frame)
+
+    def to_rotation(self) -> Rotation:
+        """The rotation these angles describe (see the module docstring for the equations)."""
+        # a product of three unit quaternions is unit to rounding; renormalising would add a rounding
+        c = self._c
+        if c is not None:  # one triple: floats in, floats kept
+            return Rotation._trusted(one_triple(self._axes, self.frame).f(*c))
+        return Rotation._trusted(call(_euler_to_quat, self._data(), axes=self._axes, intrinsic=self.frame == "intrinsic"))
+
+    def to_matrix(self) -> Any:
+        """The rotation matrices ``(..., 3, 3)`` (one pass: angles → quaternion → matrix)."""
+        return call(_euler_to_matrix, self.angles, axes=self._axes, intrinsic=self.frame == "intrinsic", trailing=(3, 3))
+
+    @classmethod
+    def from_rotation(cls, rotation: Rotation, seq: str, *, frame: str) -> Euler:
+        """Angles in canonical ranges that reproduce ``rotation``.
+
+        First and third angles in (−π, π]; the middle in [−π/2, π/2] for
+        Tait–Bryan sequences and [0, π] for proper Euler ones. At gimbal lock
+        all of the coupled turn goes to the first angle and the third is 0.
+        Extracted with atan2 straight from the quaternion (never asin/acos).
+        """
+        s, axes = parse_seq(seq)
+        f = parse_frame(frame)
+        if not isinstance(rotation, Rotation):
+            raise TypeError(f"`rotation` must be an xyzw.Rotation, got {type(rotation).__name__}")
+        angles = call(_quat_to_euler, rotation.wxyz, axes=axes, intrinsic=f == "intrinsic", lock_tol=lock_tolerance(rotation.dtype))
+        return cls._trusted(angles, s, f)
+
+    def canonical(self) -> Euler:
+        """The same rotation with angles in canonical ranges and the gimbal-lock rule applied."""
+        return Euler.from_rotation(self.to_rotation(), self.seq, frame=self.frame)
+
+    def gimbal_locked(self, atol: float | None = None) -> Any:
+        """Per element: the middle angle is within ``atol`` of ±π/2 (Tait–Bryan) or 0, π (proper).
+
+        ``atol`` defaults to :func:`lock_tolerance` of the dtype, the band in
+        which :meth:`from_rotation` applies the gimbal-lock rule. No warning is emitted.
+        """
+        tol = lock_tolerance(self.angles.dtype) if atol is None else float(atol)
+        mid = self.angles[..., 1]
+        shifted = mid + np.pi / 2 if self.proper else mid
+        # the distance of the middle angle from the lock values: |(shifted mod π) − π/2|
+        locked = num.abs(shifted - np.pi * num.floor(shifted / np.pi) - np.pi / 2) <= tol
+        return readonly(np.asarray(locked)) if isinstance(locked, np.ndarray | np.bool_) else locked
+
+    def lerp(self, other: Euler, t: Any) -> Euler:
+        """Each angle along its shortest arc: a + t · wrap(b − a) (the course's fix for the long way round)."""
+        if (other.seq, other.frame) != (self.seq, self.frame):
+            raise ValueError(f"cannot lerp Euler angles of different conventions: {self.seq}/{self.frame} and {other.seq}/{other.frame}")
+        tt = _checks.float_array(t, "t")
+        tv = float(tt) if isinstance(tt, np.ndarray) and tt.ndim == 0 else tt
+
+        def k(a: Any, b: Any, t: Any) -> Any:
+            return tuple(x + t * num.wrap_angle(y - x) for x, y in zip(a, b, strict=True))
+
+        comps = k(_lift.split(self.angles), _lift.split(other.angles), tv)
+        return Euler._trusted(_lift.join(comps, self.angles), self.seq, self.frame)
+
+    def allclose(self, other: Euler, atol: float | None = None) -> bool:
+        """True when the rotations agree within ``atol`` radians (angles may differ by aliasing)."""
+        return self.to_rotation().allclose(other.to_rotation(), atol)
+
+
+def _euler_to_matrix(a: Any, axes: tuple[int, int, int], intrinsic: bool) -> Any:
+    return _q.to_matrix(_q.from_euler(a[0], a[1], a[2], axes, intrinsic))
+
+
+def _quat_to_euler(q: Any, axes: tuple[int, int, int], intrinsic: bool, lock_tol: float) -> Any:
+    return _q.to_euler(q, axes, intrinsic, lock_tol)[:3]
+
+
+def _stack3(a: Any, b: Any, c: Any) -> Any:
+    parts = [_checks.float_array(v, n) for v, n in ((a, "a0"), (b, "a1"), (c, "a2"))]
+    out = np.stack(np.broadcast_arrays(*parts), axis=-1)
+    if out.dtype.kind != "f":
+        raise ShapeError("angles must be floating")
+    return out
+
+
+def wrap_angle(theta: Any) -> Any:
+    """θ wrapped into (−π, π]; angles already in range are returned unchanged.
+
+    >>> import numpy as np, xyzw as xw
+    >>> float(xw.wrap_angle(3 * np.pi)) == float(np.pi)
+    True
+    """
+    a = _checks.float_array(theta, "theta")
+    if isinstance(a, np.ndarray) and a.ndim == 0:
+        return np.asarray(num.wrap_angle(float(a)), dtype=a.dtype)
+    return readonly(num.wrap_angle(a))
+
+
+_set_seq, _set_frame, _set_axes = slot_setters(Euler, "seq", "frame", "_axes")
+
+
+def _rotation_as_euler(rotation: Rotation, seq: str, frame: str) -> Euler:
+    return Euler.from_rotation(rotation, seq, frame=frame)
+
+
+_rotation_module._ABOVE["as_euler"] = _rotation_as_euler  # Rotation.as_euler

@@ -1,0 +1,687 @@
+"""Rotations as unit quaternions, stored ``wxyz`` (API §4).
+
+>>> import numpy as np, xyzw as xw
+>>> R = xw.Rotation.about_z(np.pi / 2)
+>>> R.as_quat_wxyz().round(6)
+array([0.707107, 0.      , 0.      , 0.707107])
+>>> R @ xw.Vector(1, 0, 0)
+Vector([0., 1., 0.])
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from xyzw.arrays import format as _format
+from xyzw.arrays import linalg
+from xyzw.backend import checks as _checks
+from xyzw.backend import fused as _fused
+from xyzw.backend import lift as _lift
+from xyzw.backend.compiled_method import Method
+from xyzw.backend.dispatch import Traced, apply, apply_array, call, call_checking, call_finite, traced
+from xyzw.backend.pytree import pytree
+from xyzw.backend.values import Lazy, array_repr, finite_floats, packed, readonly, slot_setters, wider
+from xyzw.errors import DegenerateInputError, FrameMismatchError, NotARotationError, ShapeError, format_indices
+from xyzw.kernels import mat as _mat
+from xyzw.kernels import num
+from xyzw.kernels import quat as _q
+from xyzw.types.vector import Point, Vector, plain3, single3
+
+if TYPE_CHECKING:
+    from xyzw.types.euler import Euler
+    from xyzw.types.quaternion import Quaternion
+    from xyzw.types.transform import Transform
+
+# one rotation's matrix: the kernel as one function of the four floats (compiled once it has run often)
+_TO_MATRIX = traced(_q.to_matrix, (4,))
+
+
+def _quat(q: Any, name: str) -> Any:
+    if isinstance(q, (list, tuple)) and len(q) == 4 and all(np.ndim(c) == 0 for c in q):
+        q = np.asarray(q, dtype=float)
+    a = _checks.float_array(q, name, (4,), keep=False, finite=False)
+    if not isinstance(a, np.ndarray):
+        _checks.check_finite(a, name, 1)
+    # a NumPy batch is checked after normalising instead: NaN or inf anywhere in the input makes the
+    # output non-finite, which _normalized tests anyway (one pass over memory instead of two)
+    return a
+
+
+def _normalized(a: Any, name: str, kernel: Any) -> Any:
+    """``kernel`` normalises quaternions; a zero one comes out as NaN (0/0), named here."""
+    try:
+        with np.errstate(all="ignore"):
+            out, clean = call_finite(kernel, a, tol=4 * _checks.eps(getattr(a, "dtype", None)))
+    except ZeroDivisionError:  # a single value runs on Python floats, where 0/0 raises
+        _checks.check_finite(a, name, 1)
+        raise DegenerateInputError(f"Cannot normalize `{name}`: zero norm at batch index [()]") from None
+    if clean is None:  # another library's array: a zero quaternion comes out NaN (0/0)
+        host = _checks.host(out)
+        if host is None:  # lazy: it stays NaN
+            return out
+        clean = _checks.sum_is_finite(host)
+    if not clean:
+        _checks.check_finite(a, name, 1)
+        zero = np.all(_checks.to_numpy(a) == 0, axis=-1)
+        raise DegenerateInputError(f"Cannot normalize `{name}`: zero norm at batch index {format_indices(zero)}")
+    return out
+
+
+def default_atol(a: Any) -> float:
+    """The default angle tolerance of comparisons: 1e-8 rad (float64), 3e-4 rad (float32)."""
+    return 3e-4 if _checks.is_float32(a) else 1e-8
+
+
+_AXES = {"X": 0, "Y": 1, "Z": 2}
+FRAMES = ("intrinsic", "extrinsic")
+_PARSED: dict[str, tuple[str, tuple[int, int, int]]] = {}  # valid sequences as given (at most 12 sequences x 8 letter cases)
+
+
+def parse_seq(seq: Any) -> tuple[str, tuple[int, int, int]]:
+    """A validated, upper-cased sequence and its axis indices."""
+    known = _PARSED.get(seq) if type(seq) is str else None
+    if known is not None:
+        return known
+    if not isinstance(seq, str):
+        raise TypeError(f"`seq` must be a string such as 'XYZ' or 'ZYZ', got {type(seq).__name__}")
+    s = seq.upper()
+    if len(s) != 3 or any(c not in _AXES for c in s):
+        raise ValueError(f"Expected `seq` to be 3 axes from 'x', 'y', 'z' (any case), got {seq!r}")
+    if s[0] == s[1] or s[1] == s[2]:
+        raise ValueError(f"Expected consecutive axes of `seq` to be different, got {seq!r}")
+    parsed = _PARSED[seq] = s, (_AXES[s[0]], _AXES[s[1]], _AXES[s[2]])
+    return parsed
+
+
+def parse_frame(frame: Any) -> str:
+    if frame not in FRAMES:
+        raise ValueError(f"`frame` must be 'intrinsic' (body axes) or 'extrinsic' (fixed axes), got {frame!r}")
+    return str(frame)
+
+
+# Five float32 ulps of π/2: lock data sits up to three away, and every ulp of band costs 2·eps in rotation error.
+_LOCK_FLOAT32 = 5 * 2.0**-23
+
+
+def lock_tolerance(dtype: Any) -> float:
+    """How close the middle angle must be to its singular value to count as gimbal lock.
+
+    5e-15 rad in float64 and 5·eps(float32) = 5.96e-7 rad in float32. Data
+    meant to be at a lock computes to within 1.4e-15 rad (float64) and 3.6e-7
+    rad (float32: three float32 ulps of π/2) of its singular value, so it is
+    always caught, and the rule "third angle = 0" costs at most twice the band
+    in rotation error: 1e-14 rad in float64, 1.2e-6 in float32.
+    """
+    return _LOCK_FLOAT32 if "float32" in str(dtype) else 5e-15
+
+
+def euler_to_quat(a: Any, axes: tuple[int, int, int], intrinsic: bool) -> Any:
+    return _q.from_euler(a[0], a[1], a[2], axes, intrinsic)
+
+
+_TO_QUAT: dict[tuple[tuple[int, int, int], str], Traced] = {}
+
+
+def one_triple(axes: tuple[int, int, int], frame: str) -> Traced:
+    """The unit quaternion of one triple of floats, ``one_triple(axes, frame).f(a0, a1, a2)``: the kernel
+    traced into one function of them (compiled once it has run often)."""
+    t = _TO_QUAT.get((axes, frame))
+    if t is None:
+        t = _TO_QUAT[(axes, frame)] = traced(euler_to_quat, (3,), {"axes": axes, "intrinsic": frame == "intrinsic"})
+    return t
+
+
+# Conversions to the types above this one (Transform, Euler, Quaternion) are registered by those modules when
+# they are defined, so that this module imports none of them: conversions point downward.
+_ABOVE: dict[str, Any] = {}
+
+
+@pytree(leaves=("wxyz",), static=("to", "frm"))
+class Rotation(Lazy):
+    """A batch of rotations stored as unit quaternions in ``wxyz`` order.
+
+    Invariants: ``wxyz.shape == (*shape, 4)``; ‖wxyz‖ = 1 to 8·eps(dtype).
+    ``R2 @ R1`` applies R1 first. Build one with a ``from_*`` constructor:
+    the quaternion order is always in the name.
+    """
+
+    __slots__ = ("frm", "to")
+    TRAILING = (4,)
+    to: str | None
+    frm: str | None
+
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
+        raise TypeError(
+            "Rotation() has no implicit quaternion order: use Rotation.from_quat_wxyz(q) or "
+            "Rotation.from_quat_xyzw(q), Rotation.from_matrix(m), Rotation.from_euler(...), ..."
+        )
+
+    @classmethod
+    def _trusted(cls, wxyz: Any, to: str | None = None, frm: str | None = None) -> Rotation:
+        """From trusted unit quaternions ``(..., 4)`` or, for one float64 rotation, a tuple of its floats."""
+        obj = _new(cls)
+        if type(wxyz) is tuple:  # one rotation's floats (the scalar path: as Lazy._store does, without the calls)
+            _set_floats(obj, wxyz)
+        else:
+            obj._store(readonly(wxyz))
+        _set_to(obj, to)
+        _set_frm(obj, frm)
+        return obj
+
+    @property
+    def wxyz(self) -> Any:
+        """The unit quaternions ``(*shape, 4)`` in (w, x, y, z) order (read-only)."""
+        return self._data()
+
+    _arr = wxyz
+
+    # --- constructors ----------------------------------------------------------
+    @classmethod
+    def identity(cls, shape: Any = (), dtype: Any = np.float64) -> Rotation:
+        """The identity [1, 0, 0, 0], broadcast to batch ``shape``."""
+        sh = _checks.shape_tuple(shape)
+        return cls._trusted(np.broadcast_to(np.array([1.0, 0, 0, 0], dtype=dtype), (*sh, 4)))
+
+    @classmethod
+    def from_quat_wxyz(cls, wxyz: Any) -> Rotation:
+        """From quaternions ``(..., 4)`` in (w, x, y, z) order, normalised exactly at any scale.
+
+        A quaternion already unit to 4 eps of its dtype is stored as given
+        (``.wxyz`` returns it bit for bit); the others are divided by their norm.
+        """
+        c = finite_floats(wxyz, 4)
+        if c is not None and any(c):  # one finite, non-zero quaternion: the kernel on its floats
+            return cls._trusted(_NORMALIZE_ONE.f(*c, _EPS4))
+        a = _quat(wxyz, "wxyz")
+        return cls._trusted(_normalized(a, "wxyz", _q.normalize_rotation))
+
+    @classmethod
+    def from_quat_xyzw(cls, xyzw: Any) -> Rotation:
+        """From quaternions ``(..., 4)`` in (x, y, z, w) order (scipy, ROS, Unity, glTF)."""
+        c = finite_floats(xyzw, 4)
+        if c is not None and any(c):
+            return cls._trusted(_NORMALIZE_ONE.f(c[3], c[0], c[1], c[2], _EPS4))
+        a = _quat(xyzw, "xyzw")
+        return cls._trusted(_normalized(a, "xyzw", _normalize_xyzw))
+
+    @classmethod
+    def from_quaternion(cls, q: Quaternion) -> Rotation:
+        """The rotation of a non-zero :class:`Quaternion` (normalised)."""
+        return cls.from_quat_wxyz(q.wxyz)
+
+    @classmethod
+    def from_matrix(cls, m: Any, *, orthonormalize: bool = False, atol: float | None = None, assume_valid: bool = False) -> Rotation:
+        """From rotation matrices ``(..., 3, 3)``.
+
+        Strict by default: a matrix farther than ``atol`` from SO(3) (max
+        |RᵀR − I|; default 1e-5 float64, 1e-4 float32) or with det ≤ 0 raises
+        :class:`NotARotationError` with the measured error and determinant.
+        Matrices within tolerance are projected to the nearest rotation (SVD);
+        ``orthonormalize=True`` projects any matrix of positive determinant.
+        ``assume_valid=True`` skips the checks (and the projection) for data
+        known to be rotations — for hot loops; anything else gives garbage.
+        """
+        a = _checks.float_array(m, "matrix", (3, 3), keep=False, finite=False)
+        if not isinstance(a, np.ndarray):
+            _checks.check_finite(a, "matrix", 2)
+        if assume_valid:
+            return cls._trusted(call(_q.from_matrix, a, matrix=(True,)))
+        if _checks.is_dask(a):  # per chunk of whole matrices, checked when computed
+            from xyzw.backend.dask_blocks import map_matrices
+
+            def per_chunk(b: Any) -> Any:
+                return np.asarray(cls.from_matrix(b, orthonormalize=orthonormalize, atol=atol).wxyz)
+
+            return cls._trusted(map_matrices(a, per_chunk, (4,)))
+        if not isinstance(a, np.ndarray):
+            return cls._trusted(_from_foreign_matrix(a, orthonormalize, atol))
+        if a.size > 9:
+            # one pass validates and converts the common case, a rotation to 16 eps; anything else (creep to
+            # project, a matrix to refuse, non-finite entries) comes out NaN and takes the path below
+            q, clean = call_finite(_q.from_matrix_checked, a, tol=16 * _checks.eps(a.dtype), matrix=(True,))
+            if clean:
+                return cls._trusted(q)
+        _checks.check_finite(a, "matrix", 2)
+        host = a.astype(np.float64, copy=False)
+        d, err = linalg.rotation_measures(host)  # huge entries measure as inf and are refused below
+        _refuse_non_rotations(d, err, linalg._default_atol(a) if atol is None else float(atol), orthonormalize)
+        creep = err > 16 * _checks.eps(a.dtype)
+        if np.any(creep):
+            # nearest rotation by SVD (polar factor), for the elements that need it
+            host = host.copy()
+            u, _, vt = np.linalg.svd(host[creep])
+            r = u @ vt
+            host = host.copy()
+            host[creep] = r
+        return cls._trusted(call(_q.from_matrix, host.astype(a.dtype, copy=False), matrix=(True,)))
+
+    @classmethod
+    def from_axis_angle(cls, axis: Any, angle: Any) -> Rotation:
+        """The rotation by ``angle`` (radians, right-handed) about ``axis`` (normalised; zero raises)."""
+        ax = plain3(axis, "axis")
+        _nonzero(ax, "`axis` must be non-zero (zero at batch index {})")
+        th = _checks.float_array(angle, "angle")
+        _checks.broadcast_batch(axis=tuple(ax.shape[:-1]), angle=tuple(th.shape))
+        from xyzw.kernels import vec as _v
+
+        def k(a: Any, t: Any) -> Any:
+            return _q.normalize(_q.from_axis_angle(_v.normalize(a), t))
+
+        comps = _lift.split(ax)
+        tt = float(th) if isinstance(th, np.ndarray) and th.ndim == 0 else th
+        return cls._trusted(_lift.join(k(comps, tt), wider(ax, th)))
+
+    @classmethod
+    def from_rotvec(cls, rotvec: Any) -> Rotation:
+        """The exponential map of a rotation vector θ n̂ (radians); exactly identity at 0."""
+        c = single3(rotvec)
+        if c is not None:
+            return cls._trusted(_FROM_ROTVEC_ONE.f(*c))
+        v = plain3(rotvec, "rotvec")
+        return cls._trusted(call(_q.from_rotvec, v))
+
+    @classmethod
+    def from_euler(cls, angles: Any, seq: str, *, frame: str) -> Rotation:
+        """From Euler angles; see :class:`xyzw.Euler` for ``seq`` and ``frame``."""
+        if type(angles) is _NDARRAY and angles.dtype is _F64 and angles.shape == (3,) and type(seq) is str and type(frame) is str:
+            # one triple of a convention seen before: its floats through the traced kernel into a new value
+            # (compiled: checked and built in C)
+            make = _EULER_ONE.get((seq, frame))
+            if make is not None and cls is Rotation:
+                obj = make.fn(*angles.tolist())
+                if obj is not None:
+                    return obj  # type: ignore[no-any-return]
+        from xyzw.backend import compiled_method as _compiled_method
+
+        axes = parse_seq(seq)[1]
+        f = parse_frame(frame)
+        one = one_triple(axes, f)
+        if type(seq) is str and type(frame) is str:
+            _EULER_ONE[(seq, frame)] = _compiled_method.maker(one, Rotation, ("to", "frm"))
+        c = finite_floats(angles, 3)
+        if c is not None:
+            return cls._trusted(one.f(*c))
+        a = _checks.float_array(angles, "angles", (3,))
+        return cls._trusted(call(euler_to_quat, a, axes=axes, intrinsic=f == "intrinsic"))
+
+    @classmethod
+    def from_two_vectors(cls, a: Any, b: Any) -> Rotation:
+        """The shortest-arc rotation taking the direction of ``a`` to that of ``b``.
+
+        Parallel vectors give exactly the identity; antiparallel ones 180° about
+        a deterministic perpendicular axis. A zero vector raises.
+        """
+        va, vb = plain3(a, "a"), plain3(b, "b")
+        for v, n in ((va, "a"), (vb, "b")):
+            _nonzero(v, f"Cannot align zero-length vector `{n}` (batch index {{}})")
+        _checks.broadcast_batch(a=tuple(va.shape[:-1]), b=tuple(vb.shape[:-1]))
+        tol = 8 * _checks.eps(wider(va, vb).dtype)
+        return cls._trusted(call(_q.from_two_vectors, va, vb, tol=tol))
+
+    @classmethod
+    def random(cls, shape: Any = (), rng: Any = None, dtype: Any = np.float64) -> Rotation:
+        """Uniformly distributed rotations (normalised 4D Gaussians); ``rng`` a seed or Generator."""
+        g = np.random.default_rng(rng)
+        sh = _checks.shape_tuple(shape)
+        q = g.standard_normal((*sh, 4))
+        q = np.where(np.all(q == 0, axis=-1, keepdims=True), np.array([1.0, 0, 0, 0]), q)
+        return cls._trusted(call(_q.normalize, q.astype(dtype)))
+
+    @classmethod
+    def about_x(cls, theta: Any) -> Rotation:
+        """Anticlockwise by θ about +x (looking from +x toward the origin)."""
+        return cls._elementary(0, theta)
+
+    @classmethod
+    def about_y(cls, theta: Any) -> Rotation:
+        """Anticlockwise by θ about +y."""
+        return cls._elementary(1, theta)
+
+    @classmethod
+    def about_z(cls, theta: Any) -> Rotation:
+        """Anticlockwise by θ about +z."""
+        return cls._elementary(2, theta)
+
+    @classmethod
+    def _elementary(cls, axis: int, theta: Any) -> Rotation:
+        th = _checks.float_array(theta, "theta")
+        tt = float(th) if isinstance(th, np.ndarray) and th.ndim == 0 else th
+        return cls._trusted(
+            _lift.join(_q.elementary(axis, tt), th, (4,))
+            if not isinstance(tt, float)
+            else np.array(_q.elementary(axis, tt), dtype=th.dtype)
+        )
+
+    # --- conversions ------------------------------------------------------------
+    def as_quat_wxyz(self, canonical: bool = False) -> Any:
+        """The stored quaternions (w, x, y, z); ``canonical=True`` gives w ≥ 0."""
+        return self.canonical().wxyz if canonical else self.wxyz
+
+    def as_quat_xyzw(self, canonical: bool = False) -> Any:
+        """The quaternions in (x, y, z, w) order."""
+        return call(lambda q: (q[1], q[2], q[3], q[0]), self.as_quat_wxyz(canonical))
+
+    def as_quaternion(self) -> Quaternion:
+        """The quaternions as a :class:`xyzw.Quaternion`, the general algebra (the same ``wxyz``)."""
+        return _ABOVE["as_quaternion"](self)  # type: ignore[no-any-return]
+
+    def as_matrix(self) -> Any:
+        """Rotation matrices ``(..., 3, 3)``."""
+        c = self._c
+        if c is not None:
+            return packed(_TO_MATRIX.f(*c), (3, 3))
+        return apply_array(_q.to_matrix, self, (3, 3))
+
+    def as_transform(self) -> Transform:
+        """The rotation as a 4x4 :class:`xyzw.Transform` (kind ROTATION), its frames kept."""
+        return _ABOVE["as_transform"](self)  # type: ignore[no-any-return]
+
+    def as_axis_angle(self) -> tuple[Any, Any]:
+        """``(axis (..., 3), angle (...))`` with angle in [0, π]; the identity has axis (1, 0, 0)."""
+        comps = _lift.split(self.wxyz)
+        axis, theta = _q.to_axis_angle(comps)
+        return readonly(_lift.join(axis, self.wxyz)), readonly(_lift.join_scalar(theta, self.wxyz))
+
+    def as_rotvec(self) -> Any:
+        """Rotation vectors θ n̂ with θ in [0, π] (at θ = π the canonical quaternion decides the sign)."""
+        return call(_q.to_rotvec, self.wxyz)
+
+    def as_euler(self, seq: str, *, frame: str) -> Euler:
+        """Euler angles in canonical ranges (see :meth:`xyzw.Euler.from_rotation`)."""
+        return _ABOVE["as_euler"](self, seq, frame)  # type: ignore[no-any-return]
+
+    # --- batch ------------------------------------------------------------------
+    def __len__(self) -> int:
+        if not self.shape:
+            raise TypeError("a single Rotation (batch shape ()) has no len()")
+        return self.shape[0]
+
+    def __getitem__(self, index: Any) -> Rotation:
+        if not self.shape:
+            raise IndexError("a single Rotation (batch shape ()) cannot be indexed")
+        if not isinstance(index, tuple):
+            index = (index,)
+        return Rotation._trusted(self.wxyz[(*index, Ellipsis, slice(None))], self.to, self.frm)
+
+    def _repr_latex_(self) -> str | None:
+        if self.shape != ():
+            return None
+        return rf"$$q = {_format.latex_quaternion(self.wxyz)}, \quad R = {_format.latex_array(self.as_matrix())}$$"
+
+    def _repr_html_(self) -> str | None:
+        return _format.html_batch("Rotation", self.shape, self.wxyz)
+
+    def __repr__(self) -> str:
+        return array_repr("Rotation.from_quat_wxyz", self.wxyz)
+
+    def with_frames(self, to: str | None, frm: str | None) -> Rotation:
+        """Tag as ``R_to_frm``."""
+        return Rotation._trusted(self.wxyz, to, frm)
+
+    # --- algebra ------------------------------------------------------------------
+    def __matmul__(self, other: Any) -> Any:
+        if isinstance(other, Rotation):
+            return self.compose(other)
+        if isinstance(other, (Vector, Point)):
+            if other.frame is not None and self.frm is not None and other.frame != self.frm:
+                raise FrameMismatchError(f"cannot apply R_{self.to}_{self.frm} to a {type(other).__name__} in frame {other.frame!r}")
+            frame = self.to if (other.frame is not None or self.frm is not None) else None
+            c, d = self._c, other._c
+            if c is not None and d is not None:
+                return type(other)._trusted(_ROTATE_ONE.f(*c, *d), frame)
+            return type(other)._trusted(self._rotate(other.array), frame)
+        if isinstance(other, (np.ndarray, list, tuple)) or hasattr(other, "__array_namespace__"):
+            return self.apply(other)
+        return NotImplemented
+
+    def compose(self, other: Rotation) -> Rotation:
+        """``self @ other``: apply ``other`` first (renormalised, so long chains do not drift)."""
+        if self.frm is not None and other.to is not None and self.frm != other.to:
+            raise FrameMismatchError(f"cannot compose R_{self.to}_{self.frm} @ R_{other.to}_{other.frm}: {self.frm!r} != {other.to!r}")
+        c, d = self._c, other._c
+        if c is not None and d is not None:  # two single rotations: their floats through the traced kernel
+            return Rotation._trusted(_COMPOSE_ONE.f(*c, *d), self.to, other.frm)
+        if self.wxyz.shape != other.wxyz.shape:
+            _checks.broadcast_batch(left=self.shape, right=other.shape)
+        return Rotation._trusted(apply(_compose, self, other), self.to, other.frm)
+
+    def _rotate(self, v: Any, unchecked: str | None = None) -> Any:
+        """The rotated vectors; ``unchecked``: the name of ``v``, not yet checked for NaN and inf, which the
+        result is (:func:`~xyzw._value.call_checking`)."""
+        if self.wxyz.ndim > 1 or v.ndim > 1:
+            _checks.broadcast_batch(rotation=self.shape, vectors=tuple(v.shape[:-1]))
+        check = None if unchecked is None else (v, unchecked, 1)
+        if not self.shape and isinstance(v, np.ndarray) and v.ndim > 1:
+            m = np.asarray(self.as_matrix())
+            if not _fused.applies(v.size):
+                # NumPy hands v Rᵀ to BLAS, on every core: ten times the component kernel's speed
+                if check is not None:
+                    _checks.check_finite(*check)
+                return readonly(np.matmul(v, m.T.astype(np.result_type(m, v), copy=False)))
+            # one rotation, many vectors: its matrix once, then a matrix-vector product per vector
+            kernel: Any = _mat3_apply
+            args, matrix = (m, v), (True, False)
+        else:
+            kernel, args, matrix = _q.rotate, (self.wxyz, v), None
+        if check is None:
+            return call(kernel, *args, matrix=matrix)
+        return call_checking(kernel, *args, unchecked=check, matrix=matrix)
+
+    def apply(self, vectors: Any) -> Any:
+        """Rotate plain ``(..., 3)`` vectors (or points about the origin)."""
+        return self._rotate(plain3(vectors, "vectors", finite=False), unchecked="vectors")
+
+    def inverse(self) -> Rotation:
+        """R⁻¹ = q* (a unit quaternion's inverse is its conjugate; the matrix's is its transpose)."""
+        return Rotation._trusted(apply(_q.conj, self), self.frm, self.to)
+
+    @property
+    def angle(self) -> Any:
+        """The rotation angle in [0, π]."""
+        return apply(_q.angle, self, out="scalar")
+
+    @property
+    def axis(self) -> Any:
+        """The unit rotation axis ``(..., 3)`` (for angle π either sign; (1, 0, 0) for the identity)."""
+        return self.as_axis_angle()[0]
+
+    def angle_to(self, other: Rotation) -> Any:
+        """The angle in [0, π] of the rotation taking ``self`` to ``other`` (q ≡ −q)."""
+        return apply(_q.angle_between, self, other, out="scalar")
+
+    def difference(self, other: Rotation) -> Rotation:
+        """The d with ``d @ self == other``: ``other @ self.inverse()`` (the course's d = b a⁻¹)."""
+        return other.compose(self.inverse())
+
+    def power(self, t: Any) -> Rotation:
+        """R^t: the fraction t of the rotation along the shortest arc (t may be negative or > 1)."""
+        tt = _t(t)
+        return Rotation._trusted(call(lambda q, t: _q.from_rotvec(_scale3(_q.to_rotvec(q), t)), self.wxyz, t=tt))
+
+    def __pow__(self, t: Any) -> Rotation:
+        return self.power(t)
+
+    def slerp(self, other: Rotation, t: Any) -> Rotation:
+        """Spherical linear interpolation (q1 q0⁻¹)^t q0 on the shorter arc.
+
+        ``t`` broadcasts with the batch; t outside [0, 1] extrapolates along the
+        same great circle.
+        """
+        tt = _t(t)
+        c, d = self._c, other._c
+        if c is not None and d is not None and type(tt) is float:  # two single rotations: the traced kernel
+            return Rotation._trusted(_SLERP_ONE.f(*c, *d, tt))
+        _checks.broadcast_batch(self=self.shape, other=other.shape, t=tuple(np.shape(tt)))
+        return Rotation._trusted(apply(_q.slerp, self, other, t=tt))
+
+    def nlerp(self, other: Rotation, t: Any) -> Rotation:
+        """Normalised linear interpolation of the quaternions on the shorter arc (not constant speed)."""
+        tt = _t(t)
+        return Rotation._trusted(apply(_q.nlerp, self, other, t=tt))
+
+    @staticmethod
+    def squad(before: Rotation, start: Rotation, end: Rotation, after: Rotation, t: Any) -> Rotation:
+        """Shoemake's spherical cubic between ``start`` (t = 0) and ``end`` (t = 1).
+
+        squad = slerp(slerp(q1, q2, t), slerp(s1, s2, t), 2t(1 − t)) with the
+        inner controls s_i = q_i exp(−(log(q_i⁻¹ q_{i+1}) + log(q_i⁻¹ q_{i−1})) / 4).
+        """
+
+        def control(prev: Rotation, cur: Rotation, nxt: Rotation) -> Rotation:
+            a = cur.inverse().compose(nxt).as_rotvec()
+            b = cur.inverse().compose(prev).as_rotvec()
+            return cur.compose(Rotation.from_rotvec(-(a + b) / 4))
+
+        s1 = control(before, start, end)
+        s2 = control(start, end, after)
+        tt = _checks.float_array(t, "t")
+        return start.slerp(end, tt).slerp(s1.slerp(s2, tt), 2 * tt * (1 - tt))
+
+    @classmethod
+    def mean(cls, rotations: Rotation, weights: Any = None) -> Rotation:
+        """The chordal L2 mean (Markley): the eigenvector of Σ wᵢ qᵢ qᵢᵀ with the largest eigenvalue."""
+        a = rotations.wxyz
+        if _checks.is_dask(a):  # the mean is one value: reduce, then finish on the host
+            a = np.asarray(a.compute())
+        if isinstance(a, np.ndarray):  # NumPy float32 computes in float64, as everywhere
+            return cls._trusted(_mean(a.astype(np.float64), weights).astype(a.dtype))
+        return cls._trusted(_mean(a, weights))
+
+    def canonical(self) -> Rotation:
+        """±q with w ≥ 0 (ties: first non-zero of x, y, z positive)."""
+        return Rotation._trusted(apply(_q.canonical, self), self.to, self.frm)
+
+    def isclose(self, other: Rotation, atol: float | None = None) -> Any:
+        """Per element: the angle between the rotations ≤ ``atol`` (q ≡ −q)."""
+        tol = default_atol(self.wxyz) if atol is None else float(atol)
+        ang = self.angle_to(other)
+        return readonly(np.asarray(ang <= tol)) if isinstance(ang, np.ndarray) else ang <= tol
+
+    def allclose(self, other: Rotation, atol: float | None = None) -> bool:
+        """True when every element is within ``atol`` radians of ``other`` (default 1e-8, float32 3e-4)."""
+        _checks.require_concrete(self.wxyz, "allclose")
+        return bool(np.all(_checks.to_numpy(self.isclose(other, atol))))
+
+
+_new = object.__new__
+_NDARRAY = np.ndarray
+_F64 = np.dtype(np.float64)
+_EULER_ONE: dict[tuple[str, str], Any] = {}  # (seq as given, frame) -> the Maker of one triple (xyzw._compiled_method)
+_set_to, _set_frm, _set_floats = slot_setters(Rotation, "to", "frm", "_c")
+
+
+def _nonzero(v: Any, message: str) -> None:
+    """Raise DegenerateInputError (``message`` formatted with the indices) where a vector is zero."""
+    h = _checks.host(v)
+    if h is None:  # lazy: a zero vector comes out NaN (0/0)
+        return
+    z = np.all(h == 0, axis=-1)
+    if np.any(z):
+        raise DegenerateInputError(message.format(format_indices(z)))
+
+
+def _mean(a: Any, weights: Any) -> Any:
+    """Markley's mean in the array's own namespace (eigh is differentiable where the top eigenvalue is simple)."""
+    xp = num.namespace(a)
+    q = xp.reshape(a, (-1, 4))
+    n = q.shape[0]
+    if n == 0:
+        raise DegenerateInputError("cannot average an empty batch of `rotations`")
+    if weights is None:
+        w = xp.ones((n,), dtype=a.dtype)
+    else:
+        w = xp.reshape(_checks.float_array(weights, "weights"), (-1,))
+        if w.shape[0] != n:
+            raise ShapeError(f"Expected `weights` to have {n} entries (one per rotation), got {w.shape[0]}")
+        hw = _checks.host(w)
+        if hw is not None and (np.any(hw < 0) or not np.any(hw > 0)):
+            raise DegenerateInputError("`weights` must be non-negative with a positive sum")
+        w = w if w.dtype == a.dtype else (w.astype(a.dtype) if xp is np else xp.astype(w, a.dtype))
+    mtx = xp.matmul((q * w[:, None]).T, q)
+    _, vecs = xp.linalg.eigh(mtx)
+    top = vecs[:, -1]
+    return call(_q.normalize, top * xp.where(top[0] < 0, -1.0, 1.0))
+
+
+def _refuse_non_rotations(d: Any, err: Any, tol: float, orthonormalize: bool) -> None:
+    """NotARotationError where det ≤ 0, or (unless ``orthonormalize``) where max |RᵀR − I| > ``tol`` (host arrays)."""
+    nonpos = ~(d > 0)
+    if np.any(nonpos):
+        i = tuple(np.argwhere(np.atleast_1d(nonpos))[0]) if nonpos.ndim else ()
+        raise NotARotationError(
+            f"Non-positive determinant (left-handed or null coordinate frame) in rotation matrix `matrix` "
+            f"at batch index {format_indices(nonpos)}: det={float(np.asarray(d)[i]):.6g}"
+        )
+    far = err > tol
+    if np.any(far) and not orthonormalize:
+        i = tuple(np.argwhere(np.atleast_1d(far))[0]) if far.ndim else ()
+        raise NotARotationError(
+            f"`matrix` is not a rotation at batch index {format_indices(far)}: max |RᵀR − I| = "
+            f"{float(np.asarray(err)[i]):.2e} > tol {tol:.0e}, det = {float(np.asarray(d)[i]):.6g}. "
+            "Pass orthonormalize=True to project onto the nearest rotation, or remove scale first "
+            "(Transform.decompose)."
+        )
+
+
+def _from_foreign_matrix(a: Any, orthonormalize: bool, atol: float | None) -> Any:
+    """Rotation.from_matrix for arrays other than NumPy, in their namespace.
+
+    Matrices within tolerance are projected onto SO(3) by Newton's iteration for the
+    polar factor, X ← (X + X⁻ᵀ)/2, which an exact rotation leaves unchanged (so its
+    gradient is exact too) and which reaches working precision in three steps from
+    the tolerance; ``orthonormalize=True`` runs it with Higham's scaling, to the
+    polar factor of any matrix of positive determinant. Eager arrays raise as NumPy
+    does; on lazy arrays the rejected elements come out NaN.
+    """
+    d, err = linalg.rotation_measures(a)
+    tol = linalg._default_atol(a) if atol is None else float(atol)
+    bad = ~(d > 0) if orthonormalize else ~(d > 0) | (err > tol)
+    hb = _checks.host(bad)
+    if hb is not None:
+        _refuse_non_rotations(_checks.to_numpy(d), _checks.to_numpy(err), tol, orthonormalize)
+    m = linalg._polar(a, steps=10 if orthonormalize else 3, scaled=orthonormalize)
+    q = call(_q.from_matrix, m, matrix=(True,))
+    return q if hb is not None else _checks.poison(q, bad, 1)
+
+
+def _compose(a: Any, b: Any) -> Any:
+    """The Hamilton product, renormalised so that long chains of products do not drift."""
+    return _q.renormalize(_q.mul(a, b))
+
+
+# the product of two single rotations, compiled once it has run often, and with it R @ S as a C method
+# (xyzw._compiled_method)
+_COMPOSE_ONE = traced(_compose, (4, 4), method=Method(Rotation, "__matmul__", Rotation, Rotation, frames="chain"))
+# one quaternion normalised (to 4 eps, as _normalized's float64 tolerance) and one rotation vector's rotation
+_EPS4 = 4 * _checks.eps(np.dtype(np.float64))
+_NORMALIZE_ONE = traced(_q.normalize_rotation, (4,), dyn=("tol",))
+_FROM_ROTVEC_ONE = traced(_q.from_rotvec, (3,))
+_SLERP_ONE = traced(_q.slerp, (4, 4), dyn=("t",))
+# one rotation applied to one vector or point, and R @ v as a C method for untagged operands
+_ROTATE_ONE = traced(_q.rotate, (4, 3))
+for _cls in (Vector, Point):
+    traced(_q.rotate, (4, 3), method=Method(Rotation, "__matmul__", _cls, _cls, frames="untagged"))
+del _cls
+
+
+def _normalize_xyzw(q: Any, tol: float) -> Any:
+    return _q.normalize_rotation((q[3], q[0], q[1], q[2]), tol)
+
+
+def _mat3_apply(m: Any, v: Any) -> Any:
+    return _mat.matvec(m, v, 3)
+
+
+def _t(t: Any) -> Any:
+    if type(t) is float and t - t == 0.0:
+        return t
+    a = _checks.float_array(t, "t")
+    if isinstance(a, np.ndarray) and a.ndim == 0:
+        return float(a)
+    return a
+
+
+def _scale3(v: Any, t: Any) -> Any:
+    return (v[0] * t, v[1] * t, v[2] * t)

@@ -1,0 +1,725 @@
+"""4x4 affine transforms (API §3).
+
+``T @ p`` applies ``T`` to a column vector: ``p' = M p``. ``A @ B`` applies
+``B`` first, then ``A``. ``T_a_b`` maps coordinates in frame ``b`` to frame
+``a``, so ``T_a_b @ T_b_c == T_a_c``.
+
+>>> import numpy as np, xyzw as xw
+>>> T = xw.Transform.from_translation([1, 2, 3]) @ xw.Transform.from_rotation_z(np.pi / 2)
+>>> T.kind
+<TransformKind.RIGID: 'rigid'>
+>>> T @ xw.Point(1, 0, 0)
+Point([1., 3., 3.])
+>>> T @ xw.Vector(1, 0, 0)
+Vector([0., 1., 0.])
+"""
+
+from __future__ import annotations
+
+import enum
+from typing import Any, NamedTuple
+
+import numpy as np
+
+from xyzw.arrays import format as _format
+from xyzw.arrays import linalg
+from xyzw.backend import checks as _checks
+from xyzw.backend import lift as _lift
+from xyzw.backend.compiled_method import Method
+from xyzw.backend.dispatch import apply, apply_traced, call, call_checking, traced
+from xyzw.backend.pytree import pytree
+from xyzw.backend.values import Lazy, array_repr, finite_floats, readonly, slot_setters, wider
+from xyzw.errors import FrameMismatchError, NotARotationError, ShapeError, SingularMatrixError, XyzwError, format_indices
+from xyzw.kernels import affine as _aff
+from xyzw.kernels import mat as _mat
+from xyzw.kernels import num
+from xyzw.types import rotation as _rotation_module
+from xyzw.types.rotation import Rotation
+from xyzw.types.vector import Homogeneous, Normal, Point, Vector, plain3, single3
+
+
+class TransformKind(enum.Enum):
+    """What a transform is known to be; composition and inversion propagate it.
+
+    The kind is an upper bound on the structure, for the whole batch:
+    ``identity`` ⊂ ``translation``; ``rotation`` ⊂ ``rigid`` ⊂ ``similarity``
+    (uniform scale s > 0); ``rigid`` ⊂ ``orthogonal`` (may reflect); ``scale``
+    (diagonal); everything ⊂ ``affine``.
+    """
+
+    IDENTITY = "identity"
+    TRANSLATION = "translation"
+    ROTATION = "rotation"
+    SCALE = "scale"
+    RIGID = "rigid"
+    SIMILARITY = "similarity"
+    ORTHOGONAL = "orthogonal"
+    AFFINE = "affine"
+
+
+K = TransformKind
+# the linear part's class and whether a translation may be present
+_I, _SO3, _DIAG, _SIM, _O3, _GL = "I", "SO3", "DIAG", "SIM", "O3", "GL"
+_PARTS = {
+    K.IDENTITY: (_I, False),
+    K.TRANSLATION: (_I, True),
+    K.ROTATION: (_SO3, False),
+    K.SCALE: (_DIAG, False),
+    K.RIGID: (_SO3, True),
+    K.SIMILARITY: (_SIM, True),
+    K.ORTHOGONAL: (_O3, True),
+    K.AFFINE: (_GL, True),
+}
+
+
+def _kind_of(lin: str, has_t: bool) -> TransformKind:
+    if lin == _I:
+        return K.TRANSLATION if has_t else K.IDENTITY
+    if lin == _SO3:
+        return K.RIGID if has_t else K.ROTATION
+    if lin == _DIAG:
+        return K.AFFINE if has_t else K.SCALE
+    return {_SIM: K.SIMILARITY, _O3: K.ORTHOGONAL}.get(lin, K.AFFINE)
+
+
+def _join_linear(a: str, b: str) -> str:
+    if a == _I:
+        return b
+    if b == _I:
+        return a
+    if a == b:
+        return a
+    pair = {a, b}
+    if pair == {_SO3, _SIM}:
+        return _SIM
+    if pair == {_SO3, _O3}:
+        return _O3
+    return _GL
+
+
+def _scale_class(m: Any) -> str:
+    """A diagonal linear part seen as a class: identity, uniform, a reflection or general."""
+    h = _checks.host(m)
+    if h is None:
+        return _DIAG
+    d = h[..., [0, 1, 2], [0, 1, 2]]
+    if np.all(d == 1):
+        return _I
+    if np.all(d == d[..., :1]) and np.all(d > 0):
+        return _SIM
+    if np.all(np.abs(d) == 1):
+        return _O3
+    return _DIAG
+
+
+_COMPOSED: dict[tuple[str, str], TransformKind] = {}  # by the kinds' values (an Enum member hashes in Python)
+
+
+def compose_kind(ka: TransformKind, kb: TransformKind, a: Any, b: Any) -> TransformKind:
+    """The kind of ``a @ b`` (``a``, ``b`` the transforms, whose matrices decide only for scales)."""
+    key = (ka._value_, kb._value_)
+    known = _COMPOSED.get(key)
+    if known is not None:
+        return known
+    if ka is K.SCALE and kb is K.SCALE:
+        return K.SCALE
+    la, ta = _PARTS[ka]
+    lb, tb = _PARTS[kb]
+    fixed = True  # whether the kinds alone decide (not a scale's matrix): then it is kept for the next time
+    if la == _DIAG and lb not in (_I, _DIAG):
+        la, fixed = _scale_class(a.matrix), False
+    if lb == _DIAG and la not in (_I, _DIAG):
+        lb, fixed = _scale_class(b.matrix), False
+    kind = _kind_of(_join_linear(la, lb), ta or tb)
+    if fixed:
+        _COMPOSED[key] = kind
+    return kind
+
+
+def fixed_kind(ka: TransformKind, kb: TransformKind) -> TransformKind | None:
+    """The kind of a product of transforms of kinds ``ka`` and ``kb`` where the kinds alone decide it, else
+    None (a scale's matrix decides: :func:`compose_kind`)."""
+    la, lb = _PARTS[ka][0], _PARTS[kb][0]
+    if (la == _DIAG and lb not in (_I, _DIAG)) or (lb == _DIAG and la not in (_I, _DIAG)):
+        return None
+    return compose_kind(ka, kb, None, None)
+
+
+class Decomposition(NamedTuple):
+    """``T = T(translation) · R(rotation) · Sh(shear) · S(scale)``.
+
+    ``shear`` holds (xy, xz, yz) of the unit upper-triangular K; a negative
+    determinant appears as a negative x scale, so ``rotation`` stays proper.
+    """
+
+    translation: Any
+    rotation: Rotation
+    scale: Any
+    shear: Any
+
+    def recompose(self) -> Transform:
+        """The transform this decomposition came from."""
+        sh = self.shear
+        parts = (
+            Transform.from_rotation(self.rotation),
+            Transform.from_shear(xy=sh[..., 0], xz=sh[..., 1], yz=sh[..., 2]),
+            Transform.from_scaling(self.scale),
+        )
+        out = Transform.from_translation(self.translation)
+        for p in parts:
+            out = out.compose(p)
+        return out
+
+
+@pytree(leaves=("matrix",), static=("kind", "to", "frm"))
+class Transform(Lazy):
+    """A batch of 4x4 affine transforms ``[[L, t], [0, 0, 0, 1]]``.
+
+    Invariants: ``matrix.shape == (*shape, 4, 4)``; the last row is exactly
+    ``0 0 0 1``; ``kind`` describes every element.
+    """
+
+    __slots__ = ("frm", "kind", "to")
+    TRAILING = (4, 4)
+    kind: TransformKind
+    to: str | None
+    frm: str | None
+
+    def __init__(self, matrix: Any) -> None:
+        t = Transform.from_matrix(matrix)
+        self._store(t._data() if t._c is None else t._c)
+        self._init(kind=t.kind, to=None, frm=None)
+
+    @classmethod
+    def _trusted(cls, matrix: Any, kind: TransformKind, to: str | None = None, frm: str | None = None) -> Transform:
+        """From trusted matrices ``(..., 4, 4)`` or, for one float64 transform, a tuple of its 16 floats."""
+        obj = _new(cls)
+        if type(matrix) is tuple:  # one transform's floats (as Lazy._store does, without the calls)
+            _set_floats(obj, matrix)
+        else:
+            obj._store(readonly(matrix))
+        _set_kind(obj, kind)
+        _set_to(obj, to)
+        _set_frm(obj, frm)
+        return obj
+
+    @property
+    def matrix(self) -> Any:
+        """The matrices ``(*shape, 4, 4)``, last row ``0 0 0 1`` (read-only)."""
+        return self._data()
+
+    _arr = matrix
+
+    @classmethod
+    def _from_kernel(cls, comps: tuple[Any, ...], like: Any, kind: TransformKind) -> Transform:
+        return cls._trusted(_lift.join(comps, like, (4, 4)), kind)
+
+    # --- constructors -------------------------------------------------
+    @classmethod
+    def identity(cls, shape: Any = (), dtype: Any = np.float64) -> Transform:
+        """The identity, broadcast to batch ``shape``."""
+        sh = _checks.shape_tuple(shape)
+        m = np.broadcast_to(np.eye(4, dtype=dtype), (*sh, 4, 4))
+        return cls._trusted(m, K.IDENTITY)
+
+    @classmethod
+    def from_translation(cls, t: Any) -> Transform:
+        """T(t) = [I t; 0 1] from ``t`` of shape ``(..., 3)`` (or a :class:`Vector`)."""
+        c = single3(t)
+        if c is not None:  # one translation: the kernel on its floats
+            return cls._trusted(_TRANSLATION_ONE.f(*c), K.TRANSLATION)
+        a = plain3(t, "t")
+        return cls._from_kernel(_aff.translation(_lift.split(a)), a, K.TRANSLATION)
+
+    @classmethod
+    def from_scaling(cls, s: Any) -> Transform:
+        """S(s) = diag(s_x, s_y, s_z, 1); ``s`` is a scalar (uniform) or ``(..., 3)``.
+
+        A scalar ``s`` must be given as a number or a ``(...,)`` array with a
+        trailing axis of 1 or 3 to mean per-axis factors.
+        """
+        a = _checks.float_array(s, "s")
+        if a.ndim == 0 or a.shape[-1] != 3:
+            a = readonly(np.stack([a, a, a], axis=-1)) if isinstance(a, np.ndarray) else _stack3(a)
+        return cls._from_kernel(_aff.scaling(_lift.split(a)), a, K.SCALE)
+
+    @classmethod
+    def from_rotation_x(cls, theta: Any) -> Transform:
+        """Rx(θ): anticlockwise about +x, looking from +x toward the origin (radians)."""
+        return cls._elementary(_aff.rotation_x, theta)
+
+    @classmethod
+    def from_rotation_y(cls, theta: Any) -> Transform:
+        """Ry(θ) = [[c, 0, s], [0, 1, 0], [−s, 0, c]] (radians)."""
+        return cls._elementary(_aff.rotation_y, theta)
+
+    @classmethod
+    def from_rotation_z(cls, theta: Any) -> Transform:
+        """Rz(θ) = [[c, −s, 0], [s, c, 0], [0, 0, 1]] (radians)."""
+        return cls._elementary(_aff.rotation_z, theta)
+
+    @classmethod
+    def _elementary(cls, kernel: Any, theta: Any) -> Transform:
+        if type(theta) is float and theta - theta == 0.0:  # one finite angle: the kernel on the float
+            return cls._trusted(_aff.build(kernel(theta), (0.0, 0.0, 0.0)), K.ROTATION)
+        a = _checks.float_array(theta, "theta")
+        c = float(a) if isinstance(a, np.ndarray) and a.ndim == 0 else a
+        lin = kernel(c)
+        return cls._from_kernel(_aff.build(lin, (0.0, 0.0, 0.0)), a, K.ROTATION)
+
+    @classmethod
+    def from_rotation(cls, rotation: Any) -> Transform:
+        """The rotation ``R`` (a :class:`Rotation` or a ``(..., 3, 3)`` rotation matrix)."""
+        if isinstance(rotation, Rotation):
+            m = rotation.as_matrix()
+        else:
+            m = _checks.float_array(rotation, "rotation", (3, 3))
+            d, err = linalg.rotation_measures(m)
+            bad = ~((err <= linalg._default_atol(m)) & (d > 0))
+            host_bad = _checks.host(bad)
+            if host_bad is None:
+                m = _checks.poison(m, bad, 2)
+            elif np.any(host_bad):
+                raise NotARotationError(
+                    f"`rotation` is not a rotation matrix at batch index {format_indices(host_bad)}: "
+                    f"max |RᵀR − I| = {float(np.max(_checks.to_numpy(err))):.2e}, det = {float(np.min(_checks.to_numpy(d))):.6g}"
+                )
+        return cls._from_kernel(_aff.build(_lift.split_matrix(m), (0.0, 0.0, 0.0)), m, K.ROTATION)
+
+    @classmethod
+    def from_shear(cls, *, xy: Any = 0.0, xz: Any = 0.0, yx: Any = 0.0, yz: Any = 0.0, zx: Any = 0.0, zy: Any = 0.0) -> Transform:
+        """The shear x' = x + xy·y + xz·z, y' = y + yx·x + yz·z, z' = z + zx·x + zy·y."""
+        parts = [_checks.float_array(v, n) for v, n in ((xy, "xy"), (xz, "xz"), (yx, "yx"), (yz, "yz"), (zx, "zx"), (zy, "zy"))]
+        _checks.broadcast_batch(**{n: tuple(p.shape) for n, p in zip(("xy", "xz", "yx", "yz", "zx", "zy"), parts, strict=True)})
+        like = wider(*parts)
+        c = [float(p) if isinstance(p, np.ndarray) and p.ndim == 0 else p for p in parts]
+        lin = (1.0, c[0], c[1], c[2], 1.0, c[3], c[4], c[5], 1.0)
+        hosts = [_checks.host(p) for p in parts]
+        zero = all(h is not None and not np.any(h) for h in hosts)
+        return cls._from_kernel(_aff.build(lin, (0.0, 0.0, 0.0)), like, K.IDENTITY if zero else K.AFFINE)
+
+    @classmethod
+    def from_basis(cls, x_axis: Any, y_axis: Any, z_axis: Any, origin: Any = (0.0, 0.0, 0.0)) -> Transform:
+        """The transform whose columns are the images of i, j, k and whose origin is ``origin``."""
+        names = ("x_axis", "y_axis", "z_axis", "origin")
+        cols = [plain3(v, n) for v, n in zip((x_axis, y_axis, z_axis, origin), names, strict=True)]
+        _checks.broadcast_batch(**{n: tuple(c.shape[:-1]) for n, c in zip(names, cols, strict=True)})
+        x, y, z, o = (_lift.split(c) for c in cols)
+        lin = (x[0], y[0], z[0], x[1], y[1], z[1], x[2], y[2], z[2])
+        m = _lift.join(_aff.build(lin, o), wider(*cols), (4, 4))
+        return cls._trusted(m, _infer_kind(m))
+
+    @classmethod
+    def from_trs(cls, *, translation: Any = (0.0, 0.0, 0.0), rotation: Any = None, scale: Any = 1.0) -> Transform:
+        """T · R · S: scale first, then rotate, then translate (local → parent)."""
+        out = cls.from_translation(translation)
+        if rotation is not None:
+            out = out.compose(cls.from_rotation(rotation))
+        return out.compose(cls.from_scaling(scale))
+
+    @classmethod
+    def from_matrix(cls, m: Any) -> Transform:
+        """A transform from a ``(..., 4, 4)`` matrix whose last row is ``0 0 0 1``.
+
+        Any other last row raises ``XyzwError`` (a ``ValueError``): projective
+        matrices belong to :class:`xyzw.Projection`. The row is checked to 8·eps.
+        """
+        c = finite_floats(m.ravel(), 16) if type(m) is np.ndarray and m.shape == (4, 4) else None
+        if c is not None:  # one finite float64 matrix: its floats decide, where they can
+            one = _one_matrix(c)
+            if one is not None:
+                return one
+        a = _checks.float_array(m, "m", (4, 4))
+        tol = 8 * _checks.eps(a.dtype)
+        host = _checks.host(a)
+        if host is not None:
+            last = host[..., 3, :]
+            bad = np.any(np.abs(last - np.array([0.0, 0.0, 0.0, 1.0])) > tol, axis=-1)
+            if np.any(bad):
+                first = last[tuple(np.argwhere(np.atleast_1d(bad))[0])] if last.ndim > 1 else last
+                raise XyzwError(
+                    f"last row of transformation matrix `m` must be [0, 0, 0, 1], got {np.array2string(first, separator=', ')} "
+                    f"at batch index {format_indices(bad)}; a projective matrix belongs to xyzw.Projection"
+                )
+        if isinstance(a, np.ndarray):
+            fixed = host.copy()
+            fixed[..., 3, :] = (0.0, 0.0, 0.0, 1.0)
+            return cls._trusted(fixed, _infer_kind(fixed))
+        # the exact last row, keeping the array's namespace, device and autodiff graph
+        xp = num.namespace(a)
+        row = xp.asarray([0.0, 0.0, 0.0, 1.0], dtype=a.dtype, device=_device(a))
+        fixed = xp.concat([a[..., :3, :], xp.broadcast_to(row, (*a.shape[:-2], 1, 4))], axis=-2)
+        if host is None:  # lazy: the elements with a wrong last row come out NaN
+            return cls._trusted(_checks.poison(fixed, xp.any(xp.abs(a[..., 3, :] - row) > tol, axis=-1), 2), K.AFFINE)
+        return cls._trusted(fixed, _infer_kind(fixed))
+
+    # --- accessors ------------------------------------------------------
+    @property
+    def linear(self) -> Any:
+        """The linear part L, ``(..., 3, 3)``."""
+        return self.matrix[..., :3, :3]
+
+    @property
+    def translation(self) -> Any:
+        """The translation t, ``(..., 3)``."""
+        return self.matrix[..., :3, 3]
+
+    @property
+    def basis(self) -> tuple[Vector, Vector, Vector]:
+        """The images of i, j, k: the columns of L (the course's theorem)."""
+        L = self.linear
+        return (
+            Vector._trusted(readonly(L[..., :, 0]), self.to),
+            Vector._trusted(readonly(L[..., :, 1]), self.to),
+            Vector._trusted(readonly(L[..., :, 2]), self.to),
+        )
+
+    @property
+    def origin(self) -> Point:
+        """Where the origin goes: the point t."""
+        return Point._trusted(readonly(self.translation), self.to)
+
+    def __len__(self) -> int:
+        if not self.shape:
+            raise TypeError("a single Transform (batch shape ()) has no len()")
+        return self.shape[0]
+
+    def __getitem__(self, index: Any) -> Transform:
+        if not self.shape:
+            raise IndexError("a single Transform (batch shape ()) cannot be indexed")
+        if not isinstance(index, tuple):
+            index = (index,)
+        return Transform._trusted(self.matrix[(*index, Ellipsis, slice(None), slice(None))], self.kind, self.to, self.frm)
+
+    def _repr_latex_(self) -> str | None:
+        if self.shape != ():
+            return None
+        return f"$$T = {_format.latex_array(self.matrix)} \\quad \text{{({self.kind.value})}}$$"
+
+    def _repr_html_(self) -> str | None:
+        return _format.html_batch("Transform", self.shape, self.matrix, f", kind {self.kind.value}")
+
+    def __repr__(self) -> str:
+        extra = f", kind={self.kind.value}"
+        if self.to is not None or self.frm is not None:
+            extra += f", to={self.to!r}, frm={self.frm!r}"
+        return array_repr("Transform", self.matrix, extra)
+
+    # --- frames -----------------------------------------------------------
+    def with_frames(self, to: str | None, frm: str | None) -> Transform:
+        """Tag as ``T_to_frm``: it maps coordinates in ``frm`` to ``to``."""
+        return Transform._trusted(self.matrix, self.kind, to, frm)
+
+    # --- algebra ------------------------------------------------------------
+    def __rmatmul__(self, other: Any) -> Any:
+        if isinstance(other, Rotation):  # R @ T: the rotation as a transform
+            return _rotation_as_transform(other) @ self
+        return NotImplemented
+
+    def __matmul__(self, other: Any) -> Any:
+        if type(other) is Transform:  # first, then homogeneous coordinates: the cheapest dispatch for the scalar path
+            return self.compose(other)
+        if isinstance(other, Homogeneous):
+            c, d = self._c, other._c
+            if c is not None and d is not None:  # the traced kernel on the floats
+                return Homogeneous._trusted(_APPLY_HOMOGENEOUS.f(*c, *d))
+            return Homogeneous._trusted(self._apply_h(other.array))
+        if isinstance(other, Rotation):
+            other = Transform.from_rotation(other).with_frames(other.to, other.frm)
+        if isinstance(other, Transform):
+            return self.compose(other)
+        if isinstance(other, Point):
+            return Point._trusted(self._apply_to(_aff.apply_point, other), self._check_frame(other))
+        if isinstance(other, Normal):
+            return Normal._trusted(self._apply_normals(other.array), self._check_frame(other))
+        if isinstance(other, Vector):
+            return Vector._trusted(self._apply_to(_aff.apply_vector, other), self._check_frame(other))
+        if isinstance(other, (np.ndarray, list, tuple)) or hasattr(other, "__array_namespace__"):
+            a = _checks.float_array(other, "other")
+            if a.ndim >= 1 and a.shape[-1] == 3:
+                raise TypeError(
+                    "Transform @ plain (..., 3) array is ambiguous: points move with the translation, vectors do not. "
+                    "Use T.apply_points(a), T.apply_vectors(a) or T.apply_normals(a), or wrap it in xw.Point / xw.Vector"
+                )
+            if a.ndim >= 1 and a.shape[-1] == 4:
+                return self._apply_h(a)
+            raise ShapeError(f"Expected `other` to have shape (..., 4) (homogeneous coordinates), got {tuple(a.shape)}")
+        return NotImplemented
+
+    def compose(self, other: Transform) -> Transform:
+        """``self @ other``: apply ``other`` first. Tagged frames must chain."""
+        if self.frm is not None and other.to is not None and self.frm != other.to:
+            raise FrameMismatchError(
+                f"cannot compose T_{self.to}_{self.frm} @ T_{other.to}_{other.frm}: "
+                f"the left maps from {self.frm!r} but the right maps to {other.to!r} "
+                f"(frames: left to={self.to!r}, frm={self.frm!r}; right to={other.to!r}, frm={other.frm!r})"
+            )
+        c, d = self._c, other._c
+        if c is not None and d is not None:  # two single transforms: their floats through the traced kernel
+            return Transform._trusted(_COMPOSE.f(*c, *d), compose_kind(self.kind, other.kind, self, other), self.to, other.frm)
+        if self.matrix.shape != other.matrix.shape:
+            _checks.broadcast_batch(left=self.shape, right=other.shape)
+        m = apply(_aff.compose, self, other, matrix=(True, True), trailing=(4, 4))
+        kind = compose_kind(self.kind, other.kind, self, other)
+        return Transform._trusted(m, kind, self.to, other.frm)
+
+    def _check_frame(self, x: Any) -> str | None:
+        if x.frame is not None and self.frm is not None and x.frame != self.frm:
+            raise FrameMismatchError(
+                f"cannot apply T_{self.to}_{self.frm} (maps from {self.frm!r} to {self.to!r}) to a {type(x).__name__} in frame {x.frame!r}"
+            )
+        if x.frame is None and self.frm is None:
+            return None
+        return self.to
+
+    def _apply_to(self, kernel: Any, value: Any) -> Any:
+        """``kernel`` on this transform and a Point or Vector: components for single values, else an array."""
+        if self._c is not None and value._c is not None:
+            return _APPLY_TO[kernel].f(*self._c, *value._c)
+        return self._apply(kernel, value.array)
+
+    def _apply(self, kernel: Any, a: Any, unchecked: str | None = None) -> Any:
+        """``kernel`` on the matrices and ``a``; ``unchecked``: the name of ``a``, not yet checked for NaN and
+        inf, which the result is (:func:`~xyzw._value.call_checking`)."""
+        if self.matrix.ndim > 2 and a.ndim > 1:
+            _checks.broadcast_batch(transform=self.shape, points=tuple(a.shape[:-1]))
+        if unchecked is None:
+            return call(kernel, self.matrix, a, matrix=(True, False))
+        return call_checking(kernel, self.matrix, a, unchecked=(a, unchecked, 1), matrix=(True, False))
+
+    def _apply_h(self, a: Any) -> Any:
+        if self.matrix.ndim > 2 or a.ndim > 1:
+            _checks.broadcast_batch(transform=self.shape, homogeneous=tuple(a.shape[:-1]))
+        return call(_aff.apply_homogeneous, self.matrix, a, matrix=(True, False))
+
+    def _apply_normals(self, a: Any) -> Any:
+        self._require_invertible("apply_normals")
+        _checks.broadcast_batch(transform=self.shape, normals=tuple(a.shape[:-1]))
+        return call(_apply_normal, self.matrix, a, matrix=(True, False))
+
+    def apply_points(self, points: Any) -> Any:
+        """M p for plain ``(..., 3)`` points (w = 1: translation applies)."""
+        return self._apply(_aff.apply_point, plain3(points, "points", finite=False), "points")
+
+    def apply_vectors(self, vectors: Any) -> Any:
+        """L v for plain ``(..., 3)`` vectors (w = 0: no translation)."""
+        return self._apply(_aff.apply_vector, plain3(vectors, "vectors", finite=False), "vectors")
+
+    def apply_normals(self, normals: Any) -> Any:
+        """(L⁻¹)ᵀ n for plain ``(..., 3)`` normals (not renormalised)."""
+        return self._apply_normals(plain3(normals, "normals"))
+
+    def _require_invertible(self, what: str) -> None:
+        if self.kind in (K.AFFINE, K.SCALE):
+            linalg.checked_inverse(self.linear, f"{what}: linear part of transform")
+
+    def inverse(self) -> Transform:
+        """T⁻¹ by the cheapest exact rule for ``kind``; frame tags swap.
+
+        rotation → transpose (rule 1); translation → negate (rule 2); scale →
+        reciprocal (rule 3); rigid and orthogonal ``[Q t] → [Qᵀ, −Qᵀ t]``
+        (rules 1, 2, 4); similarity ``[sR t] → [Rᵀ/s, −Rᵀ t/s]``; affine → the
+        cofactor inverse of L with ``−L⁻¹ t``. Singular elements raise
+        :class:`SingularMatrixError`.
+        """
+        k = self.kind
+
+        def rule(kernel: Any) -> Any:
+            return apply(kernel, self, matrix=(True,), trailing=(4, 4))
+
+        if k is K.IDENTITY:
+            out = self.matrix
+        elif k is K.TRANSLATION:
+            out = rule(_aff.inverse_translation)
+        elif k is K.SCALE:
+            h = _checks.host(self.matrix)
+            if h is not None:
+                zero = np.any(h[..., [0, 1, 2], [0, 1, 2]] == 0, axis=-1)
+                if np.any(zero):
+                    raise SingularMatrixError(f"cannot invert a scale with a zero factor at batch index {format_indices(zero)}")
+            out = rule(_aff.inverse_scale)
+        elif k in (K.ROTATION, K.RIGID, K.ORTHOGONAL):
+            out = apply_traced(_INVERSE_ORTHOGONAL, self, matrix=(True,), trailing=(4, 4))
+        elif k is K.SIMILARITY:
+            out = rule(_aff.inverse_similarity)
+        else:
+            # the cofactor inverse of L, pre-scaled and judged by conditioning
+            li = linalg.checked_inverse(self.linear, "linear part of transform")
+            out = call(_affine_from_inverse_linear, li, self.translation, matrix=(True, False), trailing=(4, 4))
+        return Transform._trusted(out, k, self.frm, self.to)
+
+    # --- analysis ---------------------------------------------------------------
+    def classify(self, atol: float | None = None) -> linalg.Classification:
+        """Per-element flags (see :class:`xyzw.linalg.Classification`)."""
+        return linalg.classify(self.matrix, atol)
+
+    def decompose(self) -> Decomposition:
+        """``(translation, rotation, scale, shear)`` with T = T(t) · R · Sh(shear) · S(scale).
+
+        Uses L = Q K D (Gram–Schmidt on the columns of L). A negative
+        determinant is returned as a negative x scale so the rotation is
+        proper. A singular linear part raises :class:`SingularMatrixError`.
+        """
+        lin = self.linear
+        h = _checks.host(lin)
+        if h is not None:
+            sv = np.linalg.svd(h, compute_uv=False)
+            bad = sv[..., -1] <= 3 * _checks.eps(lin.dtype) * sv[..., 0]
+            if np.any(bad):
+                raise SingularMatrixError(f"cannot decompose a transform whose linear part is singular (batch index {format_indices(bad)})")
+        parts = _lift.join(_aff.decompose(_lift.split_matrix(self.matrix)), self.matrix)
+        return Decomposition(
+            translation=readonly(parts[..., 0:3] + 0.0),
+            rotation=Rotation.from_matrix(_reshape(parts[..., 3:12], (*parts.shape[:-1], 3, 3)), orthonormalize=True),
+            scale=readonly(parts[..., 12:15] + 0.0),
+            shear=readonly(parts[..., 15:18] + 0.0),
+        )
+
+    def orthonormalized(self, method: str = "svd") -> Transform:
+        """The same translation with L replaced by its nearest orthogonal matrix (repairs matrix creep)."""
+        q = linalg.orthonormalize(self.linear, method=method)
+        out = _lift.join(_aff.build(_lift.split_matrix(q), _lift.split(self.translation)), q, (4, 4))
+        hq, ht = _checks.host(q), _checks.host(self.translation)
+        if hq is None or ht is None:
+            kind = K.ORTHOGONAL
+        else:
+            refl = np.any(np.linalg.det(hq) < 0)
+            has_t = bool(np.any(ht != 0))
+            kind = K.ORTHOGONAL if refl else (K.RIGID if has_t else K.ROTATION)
+        return Transform._trusted(out, kind, self.to, self.frm)
+
+    def allclose(self, other: Transform, atol: float | None = None) -> bool:
+        """True when every matrix entry agrees within ``atol`` (default 1e-12 float64, 1e-5 float32)."""
+        tol = atol if atol is not None else (1e-5 if _checks.is_float32(self.matrix) else 1e-12)
+        _checks.require_concrete(self.matrix, "allclose")
+        return bool(np.allclose(_checks.to_numpy(self.matrix), _checks.to_numpy(other.matrix), rtol=0, atol=tol))
+
+
+_new = object.__new__
+_set_kind, _set_to, _set_frm, _set_floats = slot_setters(Transform, "kind", "to", "frm", "_c")
+# the product of two single transforms: the kernel as one function of their 32 floats, compiled once it has run
+# often, and with it A @ B as one C method (xyzw._compiled_method)
+_COMPOSE = traced(_aff.compose, (16, 16), method=Method(Transform, "__matmul__", Transform, Transform, frames="chain", kind_of=fixed_kind))
+# and the other single-value operations that run often, with their C methods for the plainest operands
+_APPLY_TO = {
+    kernel: traced(kernel, (16, 3), method=Method(Transform, "__matmul__", cls, cls, frames="untagged"))
+    for kernel, cls in ((_aff.apply_point, Point), (_aff.apply_vector, Vector))
+}
+_TRANSLATION_ONE = traced(_aff.translation, (3,))
+_KIND_MEASURES = traced(_aff.kind_measures, (9,))
+_APPLY_HOMOGENEOUS = traced(_aff.apply_homogeneous, (16, 4), method=Method(Transform, "__matmul__", Homogeneous, Homogeneous))
+_INVERSE_ORTHOGONAL = traced(
+    _aff.inverse_orthogonal, (16,), method=Method(Transform, "inverse", Transform, frames="swap", kinds=(K.ROTATION, K.RIGID, K.ORTHOGONAL))
+)
+
+
+def _apply_normal(m: Any, n: Any) -> Any:
+    """(L⁻¹)ᵀ n."""
+    return _mat.matvec(_aff.normal_matrix(m), n, 3)
+
+
+def _affine_from_inverse_linear(li: Any, t: Any) -> Any:
+    """[L⁻¹, −L⁻¹ t] from L⁻¹ and t."""
+    u = _mat.matvec(li, t, 3)
+    return _aff.build(li, (-u[0], -u[1], -u[2]))
+
+
+def _reshape(a: Any, shape: tuple[int, ...]) -> Any:
+    return a.reshape(shape) if isinstance(a, np.ndarray) else num.namespace(a).reshape(a, shape)
+
+
+def _device(a: Any) -> Any:
+    import array_api_compat
+
+    return array_api_compat.device(a)
+
+
+def _one_matrix(c: tuple[float, ...]) -> Transform | None:
+    """:meth:`Transform.from_matrix` of one float64 matrix's 16 finite floats when the last row is ``0 0 0 1``
+    to its tolerance and the floats decide the kind (:func:`_kind_of_one`); else None."""
+    tol = _TOL8
+    if abs(c[12]) > tol or abs(c[13]) > tol or abs(c[14]) > tol or abs(c[15] - 1.0) > tol:
+        return None  # the general path raises
+    fixed = (*c[:12], 0.0, 0.0, 0.0, 1.0)
+    kind = _kind_of_one(fixed)
+    return None if kind is None else Transform._trusted(fixed, kind)
+
+
+_EPS = _checks.eps(np.dtype(np.float64))
+_TOL8 = 8 * _EPS  # from_matrix's tolerance for the last row of a float64 matrix
+_TOL64 = 64 * _EPS  # linalg.classify_array's tolerance for float64
+_MARGIN = 16 * _EPS  # more than the rounding by which two ways of computing a Gram entry differ
+
+
+def _kind_of_one(c: tuple[float, ...]) -> TransformKind | None:
+    """:func:`_infer_kind` of one float64 matrix (its 16 floats, last row exact) decided on the floats where
+    the decision is clear of its tolerances, else None (then the batch path's SVD decides).
+
+    As in :func:`xyzw.linalg.classify_array`, the linear part L is judged scaled to a largest entry of 1,
+    where ``unit`` asks every singular value of L within ``tol`` of 1, ``uniform`` the largest and smallest
+    within ``tol`` of each other, and ``skew`` an off-diagonal entry of the Gram matrix LᵀL over ``tol``.
+    The eigenvalues of LᵀL are the squared singular values and differ from its diagonal by at most its
+    deviation from diagonal, so a Gram matrix within tol/2 of the identity (of its mean diagonal) is
+    unit (uniform) with room to spare, and one with an entry 3·tol away (12·tol times the mean) is not;
+    in between, None. The measures are :func:`xyzw._kernels.affine.kind_measures`.
+    """
+    lin = (c[0], c[1], c[2], c[4], c[5], c[6], c[8], c[9], c[10])
+    tmax = max(abs(c[3]), abs(c[7]), abs(c[11]))
+    has_t = tmax > _TOL64 * (tmax if tmax > 1.0 else 1.0)  # classify_array's translation test
+    if lin == (1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0):
+        return K.TRANSLATION if has_t else K.IDENTITY
+    if not has_t and lin[1] == 0.0 and lin[2] == 0.0 and lin[3] == 0.0 and lin[5] == 0.0 and lin[6] == 0.0 and lin[7] == 0.0:
+        return K.SCALE
+    scale, frob_unit, dev_unit, det, mean, frob_uniform, dev_uniform, off = _KIND_MEASURES.f(*lin)
+    if not 1e-150 < scale < 1e150:  # a zero matrix, or one whose Gram matrix would leave the range: the SVD judges it
+        return None
+    if frob_unit <= 0.5 * _TOL64:  # orthogonal: rigid (or a rotation) unless it reflects
+        if det > 0.0:
+            return K.RIGID if has_t else K.ROTATION
+        return K.ORTHOGONAL
+    if dev_unit <= 3 * _TOL64:
+        return None
+    if frob_uniform > 0.5 * _TOL64 * mean:
+        # an eigenvalue spread over 12 tol·mean (at least 4 tol times the largest): singular values 2 tol apart
+        if max(dev_uniform, off) > 12 * _TOL64 * mean:
+            return K.AFFINE  # not a uniform scale (and not orthogonal): nothing smaller holds
+        return None
+    if abs(off - _TOL64) <= _MARGIN:
+        return None
+    return K.SIMILARITY if det > 0.0 and off <= _TOL64 else K.AFFINE
+
+
+def _infer_kind(m: Any) -> TransformKind:
+    """The smallest kind that holds every element to working precision (affine for lazy arrays)."""
+    host = _checks.host(m)
+    if host is None:
+        return K.AFFINE
+    c = linalg.classify_array(host, None)
+    lin = host[..., :3, :3]
+    has_t = bool(np.any(c.translation))
+    if np.all(lin == np.eye(3)):
+        return K.TRANSLATION if has_t else K.IDENTITY
+    offdiag = lin * (1 - np.eye(3))
+    if not has_t and np.all(offdiag == 0):
+        return K.SCALE
+    if np.all(c.rigid):
+        return K.RIGID if has_t else K.ROTATION
+    if np.all(c.orthogonal):
+        return K.ORTHOGONAL
+    if np.all((c.uniform_scale | c.rigid) & ~c.reflection & ~c.skew):
+        return K.SIMILARITY
+    return K.AFFINE
+
+
+def _stack3(a: Any) -> Any:
+    import array_api_compat
+
+    xp = array_api_compat.array_namespace(a)
+    return xp.stack([a, a, a], axis=-1)
+
+
+def _rotation_as_transform(rotation: Rotation) -> Transform:
+    return Transform.from_rotation(rotation).with_frames(rotation.to, rotation.frm)
+
+
+_rotation_module._ABOVE["as_transform"] = _rotation_as_transform  # Rotation.as_transform

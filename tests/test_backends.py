@@ -106,6 +106,20 @@ KERNELS = {
     "camera.look_at_rh": (camera.look_at_rh, [(3,), (3,), (3,)]),
     "camera.sin_between": (camera.sin_between, [(3,), (3,)]),
     "camera.view_from_axes": (camera.view_from_axes, [(3,), (3,), (3,), (3,)]),
+    "affine.apply_normal": (affine.apply_normal, [("aff",), (3,)]),
+    "affine.from_inverse_linear": (affine.from_inverse_linear, [(9,), (3,)]),
+    "mat.inverse_and_condition": (lambda m: mat.inverse_and_condition(m, 4), [(16,)]),
+    "mat.matmul4": (mat.matmul4, [(16,), (16,)]),
+    "mat.matvec3": (mat.matvec3, [(9,), (3,)]),
+    "quat.compose_renormalized": (quat.compose_renormalized, [("q",), ("q",)]),
+    "quat.euler_to_matrix": (lambda a: quat.euler_to_matrix(a, (2, 0, 2), True), [(3,)]),
+    "quat.from_euler_angles": (lambda a: quat.from_euler_angles(a, (0, 1, 2), False), [(3,)]),
+    "quat.from_xyzw": (quat.from_xyzw, [(4,)]),
+    "quat.to_xyzw": (quat.to_xyzw, [(4,)]),
+    "quat.normalize_rotation_xyzw": (lambda q: quat.normalize_rotation_xyzw(q, 8.9e-16), [(4,)]),
+    "quat.power_rotation": (quat.power_rotation, [("q",), ()]),
+    "quat.to_euler_angles": (lambda q: quat.to_euler_angles(q, (2, 1, 0), True, 1e-13), [("q",)]),
+    "vec.distance": (vec.distance, [(3,), (3,)]),
 }
 
 

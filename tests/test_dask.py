@@ -22,19 +22,21 @@ def _points(n, chunk, seed=3):
 
 @pytest.mark.parametrize("op", ["apply_points", "rotation_apply", "apply_normals", "compose"])
 def test_operations_are_lazy_with_one_fused_task_per_chunk(monkeypatch, op):
-    pytest.importorskip("numba")
-    from xyzw.backend import fused as _fused
+    from xyzw.backend import extension
 
+    if not extension.available():
+        pytest.skip(f"the compiled extension: {extension.status()}")
     pts = _points(200_000, 50_000)
     fused_calls = []
-    real = _fused.run
+    real = extension.run
 
-    def counting(kernel, arrays, params, matrix=None):
-        out = real(kernel, arrays, params, matrix)
-        fused_calls.append(out is not None)
+    def counting(kernel, flat, threads):
+        out = real(kernel, flat, threads)
+        if flat.n > 1:  # not the one-element probe of the output's shape, made with the graph
+            fused_calls.append(out is not None)
         return out
 
-    monkeypatch.setattr(_fused, "run", counting)
+    monkeypatch.setattr(extension, "run", counting)
     if op == "apply_points":
         out, ref = T.apply_points(pts), lambda p: T.apply_points(p)
     elif op == "rotation_apply":
@@ -47,7 +49,7 @@ def test_operations_are_lazy_with_one_fused_task_per_chunk(monkeypatch, op):
     assert isinstance(out, da.Array)
     assert fused_calls == []  # nothing has run yet
     got = out.compute(scheduler="synchronous")
-    assert fused_calls == [True] * 4  # one fused loop per chunk
+    assert fused_calls == [True] * 4  # one compiled loop per chunk
     np.testing.assert_allclose(got, ref(pts.compute()), rtol=1e-14, atol=1e-14)
 
 

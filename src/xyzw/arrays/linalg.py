@@ -148,14 +148,8 @@ def _inverse_of_one_matrix(m: Any) -> Any:
     return None
 
 
-def _inverse_of_one(m: tuple[Any, ...], n: int) -> tuple[Any, ...]:
-    """The entries of M⁻¹ (no −0.0 from the cofactor signs), then the condition number: for one matrix."""
-    vals = _mat.inverse_checked(m, n)
-    return (*(x + 0.0 for x in vals[: n * n]), vals[n * n + 1])
-
-
 _F64 = np.dtype(np.float64)
-_ONE_INVERSE: dict[int, Traced] = {n: traced(_inverse_of_one, (n * n,), {"n": n}) for n in (2, 3, 4)}
+_ONE_INVERSE: dict[int, Traced] = {n: traced(_mat.inverse_and_condition, (n * n,), {"n": n}) for n in (2, 3, 4)}
 _LIMIT = {n: 1.0 / (n * float(np.finfo(np.float64).eps)) for n in (2, 3, 4)}
 
 

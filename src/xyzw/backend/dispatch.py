@@ -12,6 +12,7 @@ from typing import Any
 import numpy as np
 
 from xyzw.backend import checks as _checks
+from xyzw.backend import extension as _extension
 from xyzw.backend import lift as _lift
 from xyzw.backend.fused import _state as _fused_state
 from xyzw.backend.values import (
@@ -133,6 +134,14 @@ def call(kernel: Any, *arrays: Any, out: str = "vec", trailing: tuple[int, ...] 
     for a in arrays:
         if type(a) is np.ndarray and a.size > largest:
             largest = a.size
+    if largest and out != "bool" and _extension.available():
+        flat = _lift.flatten(arrays, params, matrix)
+        if flat is not None and flat.n:
+            done = _extension.run(kernel, flat, _lift.span_threads(flat.n, _lift.cores()))
+            if done is not None:
+                res, _finite.known, _, single = done
+                res = res.reshape(flat.shape) if single else res.reshape(*flat.shape, res.shape[-1])
+                return readonly(_shaped(res.astype(like.dtype, copy=False), trailing))
     if largest >= _fused_state["min"] and out != "bool" and _fused_state["enabled"]:
         from xyzw.backend import fused as _fused
 
@@ -255,6 +264,10 @@ class Traced:
         from xyzw.backend.fused import scalar_function
 
         kernel, widths, static, dyn = self.sig
+        compiled = _extension.scalar(_extension.kernel_name(kernel), widths, static, dyn)
+        if compiled is not None:  # built with the package
+            self.f = compiled
+            return compiled(*xs)
         fn = scalar_function(kernel, widths + (1,) * len(dyn), (False,) * len(widths) + (True,) * len(dyn), static, dyn)
         self.f = _untraced(*self.sig) if fn is None else self._counting(fn)
         return self.f(*xs)

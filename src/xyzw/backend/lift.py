@@ -129,10 +129,16 @@ class Flat:
 def flatten(arrays: tuple[Any, ...], params: dict[str, Any], matrix: tuple[bool, ...] | None) -> Flat | None:
     """NumPy floating inputs broadcast to one flat batch, or None when they do not flatten
     (another array library, partial broadcasting, a parameter that is an object)."""
-    dyn = {k: v for k, v in params.items() if isinstance(v, np.ndarray) and v.ndim >= 1}
+    # numbers (a tolerance, an interpolation parameter) are inputs of width 1, one value for the whole batch
+    # or one per element; the rest (axes, frames, sizes) are fixed
+    dyn = {
+        k: (v if isinstance(v, np.ndarray) else np.asarray(v, dtype=np.float64))
+        for k, v in params.items()
+        if (isinstance(v, np.ndarray) and v.dtype.kind == "f") or (isinstance(v, (float, np.floating)) and not isinstance(v, bool))
+    }
     static = {k: v for k, v in params.items() if k not in dyn}
     for s in static.values():
-        if not isinstance(s, (bool, int, float, tuple, str, type(None))):
+        if not isinstance(s, (bool, int, tuple, str, type(None))):
             return None
     raw: list[Any] = []
     widths: list[int] = []

@@ -192,3 +192,14 @@ def kind_measures(lin: tuple[Any, ...]) -> tuple[Any, ...]:
     frob_uniform = num.sqrt(v0 * v0 + v1 * v1 + v2 * v2 + 2 * cross)
     dev_uniform = num.maximum(num.maximum(num.abs(v0), num.abs(v1)), num.abs(v2))
     return (scale, frob_unit, dev_unit, det, mean, frob_uniform, dev_uniform, off)
+
+
+def apply_normal(m: Any, n: Any) -> Any:
+    """(L⁻¹)ᵀ n: a normal carried by the affine map ``m``."""
+    return mat.matvec(normal_matrix(m), n, 3)
+
+
+def from_inverse_linear(li: Any, t: Any) -> Any:
+    """[L⁻¹, −L⁻¹ t] from L⁻¹ and t: the inverse of [L t]."""
+    u = mat.matvec(li, t, 3)
+    return build(li, (-u[0], -u[1], -u[2]))

@@ -207,3 +207,19 @@ def polar2(m: M) -> M:
     cp, sp = p / num.guard(n1 == 0, 1.0, n1), q / num.guard(n1 == 0, 1.0, n1)
     cr, sr = r / num.guard(n2 == 0, 1.0, n2), s / num.guard(n2 == 0, 1.0, n2)
     return (num.where(proper, cp, cr), num.where(proper, -sp, sr), num.where(proper, sp, sr), num.where(proper, cp, -cr))
+
+
+def matvec3(m: Any, v: Any) -> Any:
+    """M v for a 3x3 M."""
+    return matvec(m, v, 3)
+
+
+def matmul4(a: Any, b: Any) -> Any:
+    """A B for 4x4 matrices."""
+    return matmul(a, b, 4)
+
+
+def inverse_and_condition(m: Any, n: int) -> Any:
+    """The entries of M⁻¹ (no −0.0 from the cofactor signs), then the condition number (:func:`inverse_checked`)."""
+    vals = inverse_checked(m, n)
+    return (*(x + 0.0 for x in vals[: n * n]), vals[n * n + 1])

@@ -410,3 +410,44 @@ def from_two_vectors(a: V, b: V, tol: Any) -> Q:
     p = _vec.cross(an, e)
     q = (num.where(anti, 0.0, 1 + d), num.where(anti, p[0], c[0]), num.where(anti, p[1], c[1]), num.where(anti, p[2], c[2]))
     return normalize(q)
+
+
+def compose_renormalized(a: Any, b: Any) -> Any:
+    """The Hamilton product of unit quaternions, renormalised so that long chains of products do not drift."""
+    return renormalize(mul(a, b))
+
+
+def from_xyzw(q: Any) -> Any:
+    """(x, y, z, w) -> (w, x, y, z)."""
+    return (q[3], q[0], q[1], q[2])
+
+
+def to_xyzw(q: Any) -> Any:
+    """(w, x, y, z) -> (x, y, z, w)."""
+    return (q[1], q[2], q[3], q[0])
+
+
+def normalize_rotation_xyzw(q: Any, tol: float) -> Any:
+    """:func:`normalize_rotation` of a quaternion given as (x, y, z, w)."""
+    return normalize_rotation(from_xyzw(q), tol)
+
+
+def power_rotation(q: Any, t: Any) -> Any:
+    """The rotation turned ``t`` times as far about its axis: exp(t log q), by the rotation vector."""
+    v = to_rotvec(q)
+    return from_rotvec((v[0] * t, v[1] * t, v[2] * t))
+
+
+def from_euler_angles(a: Any, axes: tuple[int, int, int], intrinsic: bool) -> Any:
+    """:func:`from_euler` of one triple of angles given as a 3-tuple."""
+    return from_euler(a[0], a[1], a[2], axes, intrinsic)
+
+
+def euler_to_matrix(a: Any, axes: tuple[int, int, int], intrinsic: bool) -> Any:
+    """The rotation matrix of a triple of Euler angles (through its quaternion)."""
+    return to_matrix(from_euler(a[0], a[1], a[2], axes, intrinsic))
+
+
+def to_euler_angles(q: Any, axes: tuple[int, int, int], intrinsic: bool, lock_tol: float) -> Any:
+    """The three angles of :func:`to_euler`."""
+    return to_euler(q, axes, intrinsic, lock_tol)[:3]

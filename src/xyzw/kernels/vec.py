@@ -83,3 +83,8 @@ def project_onto(a: V, b: V) -> V:
 def lerp(a: V, b: V, t: Any) -> V:
     """a + t (b − a)."""
     return (a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]), a[2] + t * (b[2] - a[2]))
+
+
+def distance(a: Any, b: Any) -> Any:
+    """‖a − b‖."""
+    return norm(sub(a, b))

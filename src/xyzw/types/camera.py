@@ -471,11 +471,7 @@ def _clip_matrix(camera: Camera, projection: Projection, like: Any) -> Any:
     pm = projection.matrix
     if isinstance(pm, np.ndarray) and not isinstance(like, np.ndarray):
         pm = _checks.from_host(pm, like)
-    return call(_mat4_product, pm, camera.view.matrix, matrix=(True, True), trailing=(4, 4))
-
-
-def _mat4_product(a: Any, b: Any) -> Any:
-    return _mat.matmul(a, b, 4)
+    return call(_mat.matmul4, pm, camera.view.matrix, matrix=(True, True), trailing=(4, 4))
 
 
 def unproject(pixels: Any, depth: Any, camera: Camera, projection: Projection, viewport: Viewport) -> Any:

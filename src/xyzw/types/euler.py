@@ -40,7 +40,6 @@ from xyzw.types.rotation import (  # noqa: F401 - lock_tolerance, parse_seq and 
     parse_frame,
     parse_seq,
 )
-from xyzw.types.rotation import euler_to_quat as _euler_to_quat
 
 
 @pytree(leaves=("angles",), static=("seq", "frame", "_axes"))
@@ -124,11 +123,11 @@ class Euler(Lazy):
         c = self._c
         if c is not None:  # one triple: floats in, floats kept
             return Rotation._trusted(one_triple(self._axes, self.frame).f(*c))
-        return Rotation._trusted(call(_euler_to_quat, self._data(), axes=self._axes, intrinsic=self.frame == "intrinsic"))
+        return Rotation._trusted(call(_q.from_euler_angles, self._data(), axes=self._axes, intrinsic=self.frame == "intrinsic"))
 
     def to_matrix(self) -> Any:
         """The rotation matrices ``(..., 3, 3)`` (one pass: angles → quaternion → matrix)."""
-        return call(_euler_to_matrix, self.angles, axes=self._axes, intrinsic=self.frame == "intrinsic", trailing=(3, 3))
+        return call(_q.euler_to_matrix, self.angles, axes=self._axes, intrinsic=self.frame == "intrinsic", trailing=(3, 3))
 
     @classmethod
     def from_rotation(cls, rotation: Rotation, seq: str, *, frame: str) -> Euler:
@@ -143,7 +142,7 @@ class Euler(Lazy):
         f = parse_frame(frame)
         if not isinstance(rotation, Rotation):
             raise TypeError(f"`rotation` must be an xyzw.Rotation, got {type(rotation).__name__}")
-        angles = call(_quat_to_euler, rotation.wxyz, axes=axes, intrinsic=f == "intrinsic", lock_tol=lock_tolerance(rotation.dtype))
+        angles = call(_q.to_euler_angles, rotation.wxyz, axes=axes, intrinsic=f == "intrinsic", lock_tol=lock_tolerance(rotation.dtype))
         return cls._trusted(angles, s, f)
 
     def canonical(self) -> Euler:
@@ -179,14 +178,6 @@ class Euler(Lazy):
     def allclose(self, other: Euler, atol: float | None = None) -> bool:
         """True when the rotations agree within ``atol`` radians (angles may differ by aliasing)."""
         return self.to_rotation().allclose(other.to_rotation(), atol)
-
-
-def _euler_to_matrix(a: Any, axes: tuple[int, int, int], intrinsic: bool) -> Any:
-    return _q.to_matrix(_q.from_euler(a[0], a[1], a[2], axes, intrinsic))
-
-
-def _quat_to_euler(q: Any, axes: tuple[int, int, int], intrinsic: bool, lock_tol: float) -> Any:
-    return _q.to_euler(q, axes, intrinsic, lock_tol)[:3]
 
 
 def _stack3(a: Any, b: Any, c: Any) -> Any:

@@ -53,7 +53,7 @@ class Quaternion(Frozen):
     def from_xyzw(cls, xyzw: Any) -> Quaternion:
         """From ``(..., 4)`` components in (x, y, z, w) order."""
         a = _checks.float_array(xyzw, "xyzw", (4,))
-        return cls._trusted(call(lambda q: (q[3], q[0], q[1], q[2]), a))
+        return cls._trusted(call(_q.from_xyzw, a))
 
     @classmethod
     def from_scalar_vector(cls, w: Any, v: Any) -> Quaternion:

@@ -117,10 +117,6 @@ def lock_tolerance(dtype: Any) -> float:
     return _LOCK_FLOAT32 if "float32" in str(dtype) else 5e-15
 
 
-def euler_to_quat(a: Any, axes: tuple[int, int, int], intrinsic: bool) -> Any:
-    return _q.from_euler(a[0], a[1], a[2], axes, intrinsic)
-
-
 _TO_QUAT: dict[tuple[tuple[int, int, int], str], Traced] = {}
 
 
@@ -129,7 +125,7 @@ def one_triple(axes: tuple[int, int, int], frame: str) -> Traced:
     traced into one function of them (compiled once it has run often)."""
     t = _TO_QUAT.get((axes, frame))
     if t is None:
-        t = _TO_QUAT[(axes, frame)] = traced(euler_to_quat, (3,), {"axes": axes, "intrinsic": frame == "intrinsic"})
+        t = _TO_QUAT[(axes, frame)] = traced(_q.from_euler_angles, (3,), {"axes": axes, "intrinsic": frame == "intrinsic"})
     return t
 
 
@@ -204,7 +200,7 @@ class Rotation(Lazy):
         if c is not None and any(c):
             return cls._trusted(_NORMALIZE_ONE.f(c[3], c[0], c[1], c[2], _EPS4))
         a = _quat(xyzw, "xyzw")
-        return cls._trusted(_normalized(a, "xyzw", _normalize_xyzw))
+        return cls._trusted(_normalized(a, "xyzw", _q.normalize_rotation_xyzw))
 
     @classmethod
     def from_quaternion(cls, q: Quaternion) -> Rotation:
@@ -304,7 +300,7 @@ class Rotation(Lazy):
         if c is not None:
             return cls._trusted(one.f(*c))
         a = _checks.float_array(angles, "angles", (3,))
-        return cls._trusted(call(euler_to_quat, a, axes=axes, intrinsic=f == "intrinsic"))
+        return cls._trusted(call(_q.from_euler_angles, a, axes=axes, intrinsic=f == "intrinsic"))
 
     @classmethod
     def from_two_vectors(cls, a: Any, b: Any) -> Rotation:
@@ -361,7 +357,7 @@ class Rotation(Lazy):
 
     def as_quat_xyzw(self, canonical: bool = False) -> Any:
         """The quaternions in (x, y, z, w) order."""
-        return call(lambda q: (q[1], q[2], q[3], q[0]), self.as_quat_wxyz(canonical))
+        return call(_q.to_xyzw, self.as_quat_wxyz(canonical))
 
     def as_quaternion(self) -> Quaternion:
         """The quaternions as a :class:`xyzw.Quaternion`, the general algebra (the same ``wxyz``)."""
@@ -445,7 +441,7 @@ class Rotation(Lazy):
             return Rotation._trusted(_COMPOSE_ONE.f(*c, *d), self.to, other.frm)
         if self.wxyz.shape != other.wxyz.shape:
             _checks.broadcast_batch(left=self.shape, right=other.shape)
-        return Rotation._trusted(apply(_compose, self, other), self.to, other.frm)
+        return Rotation._trusted(apply(_q.compose_renormalized, self, other), self.to, other.frm)
 
     def _rotate(self, v: Any, unchecked: str | None = None) -> Any:
         """The rotated vectors; ``unchecked``: the name of ``v``, not yet checked for NaN and inf, which the
@@ -461,7 +457,7 @@ class Rotation(Lazy):
                     _checks.check_finite(*check)
                 return readonly(np.matmul(v, m.T.astype(np.result_type(m, v), copy=False)))
             # one rotation, many vectors: its matrix once, then a matrix-vector product per vector
-            kernel: Any = _mat3_apply
+            kernel: Any = _mat.matvec3
             args, matrix = (m, v), (True, False)
         else:
             kernel, args, matrix = _q.rotate, (self.wxyz, v), None
@@ -498,7 +494,7 @@ class Rotation(Lazy):
     def power(self, t: Any) -> Rotation:
         """R^t: the fraction t of the rotation along the shortest arc (t may be negative or > 1)."""
         tt = _t(t)
-        return Rotation._trusted(call(lambda q, t: _q.from_rotvec(_scale3(_q.to_rotvec(q), t)), self.wxyz, t=tt))
+        return Rotation._trusted(call(_q.power_rotation, self.wxyz, t=tt))
 
     def __pow__(self, t: Any) -> Rotation:
         return self.power(t)
@@ -646,14 +642,9 @@ def _from_foreign_matrix(a: Any, orthonormalize: bool, atol: float | None) -> An
     return q if hb is not None else _checks.poison(q, bad, 1)
 
 
-def _compose(a: Any, b: Any) -> Any:
-    """The Hamilton product, renormalised so that long chains of products do not drift."""
-    return _q.renormalize(_q.mul(a, b))
-
-
 # the product of two single rotations, compiled once it has run often, and with it R @ S as a C method
 # (xyzw._compiled_method)
-_COMPOSE_ONE = traced(_compose, (4, 4), method=Method(Rotation, "__matmul__", Rotation, Rotation, frames="chain"))
+_COMPOSE_ONE = traced(_q.compose_renormalized, (4, 4), method=Method(Rotation, "__matmul__", Rotation, Rotation, frames="chain"))
 # one quaternion normalised (to 4 eps, as _normalized's float64 tolerance) and one rotation vector's rotation
 _EPS4 = 4 * _checks.eps(np.dtype(np.float64))
 _NORMALIZE_ONE = traced(_q.normalize_rotation, (4,), dyn=("tol",))
@@ -666,14 +657,6 @@ for _cls in (Vector, Point):
 del _cls
 
 
-def _normalize_xyzw(q: Any, tol: float) -> Any:
-    return _q.normalize_rotation((q[3], q[0], q[1], q[2]), tol)
-
-
-def _mat3_apply(m: Any, v: Any) -> Any:
-    return _mat.matvec(m, v, 3)
-
-
 def _t(t: Any) -> Any:
     if type(t) is float and t - t == 0.0:
         return t
@@ -681,7 +664,3 @@ def _t(t: Any) -> Any:
     if isinstance(a, np.ndarray) and a.ndim == 0:
         return float(a)
     return a
-
-
-def _scale3(v: Any, t: Any) -> Any:
-    return (v[0] * t, v[1] * t, v[2] * t)

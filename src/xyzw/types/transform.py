@@ -31,7 +31,6 @@ from xyzw.backend.pytree import pytree
 from xyzw.backend.values import Lazy, array_repr, finite_floats, readonly, slot_setters, wider
 from xyzw.errors import FrameMismatchError, NotARotationError, ShapeError, SingularMatrixError, XyzwError, format_indices
 from xyzw.kernels import affine as _aff
-from xyzw.kernels import mat as _mat
 from xyzw.kernels import num
 from xyzw.types import rotation as _rotation_module
 from xyzw.types.rotation import Rotation
@@ -495,7 +494,7 @@ class Transform(Lazy):
     def _apply_normals(self, a: Any) -> Any:
         self._require_invertible("apply_normals")
         _checks.broadcast_batch(transform=self.shape, normals=tuple(a.shape[:-1]))
-        return call(_apply_normal, self.matrix, a, matrix=(True, False))
+        return call(_aff.apply_normal, self.matrix, a, matrix=(True, False))
 
     def apply_points(self, points: Any) -> Any:
         """M p for plain ``(..., 3)`` points (w = 1: translation applies)."""
@@ -545,7 +544,7 @@ class Transform(Lazy):
         else:
             # the cofactor inverse of L, pre-scaled and judged by conditioning
             li = linalg.checked_inverse(self.linear, "linear part of transform")
-            out = call(_affine_from_inverse_linear, li, self.translation, matrix=(True, False), trailing=(4, 4))
+            out = call(_aff.from_inverse_linear, li, self.translation, matrix=(True, False), trailing=(4, 4))
         return Transform._trusted(out, k, self.frm, self.to)
 
     # --- analysis ---------------------------------------------------------------
@@ -611,17 +610,6 @@ _APPLY_HOMOGENEOUS = traced(_aff.apply_homogeneous, (16, 4), method=Method(Trans
 _INVERSE_ORTHOGONAL = traced(
     _aff.inverse_orthogonal, (16,), method=Method(Transform, "inverse", Transform, frames="swap", kinds=(K.ROTATION, K.RIGID, K.ORTHOGONAL))
 )
-
-
-def _apply_normal(m: Any, n: Any) -> Any:
-    """(L⁻¹)ᵀ n."""
-    return _mat.matvec(_aff.normal_matrix(m), n, 3)
-
-
-def _affine_from_inverse_linear(li: Any, t: Any) -> Any:
-    """[L⁻¹, −L⁻¹ t] from L⁻¹ and t."""
-    u = _mat.matvec(li, t, 3)
-    return _aff.build(li, (-u[0], -u[1], -u[2]))
 
 
 def _reshape(a: Any, shape: tuple[int, ...]) -> Any:

@@ -280,7 +280,7 @@ class Point(_Triple):
     def distance_to(self, other: Point) -> Any:
         """‖other − self‖."""
         join_frames(self.frame, other.frame, "distance_to")
-        return apply(_distance, self, other, out="scalar")
+        return apply(_vec.distance, self, other, out="scalar")
 
     def lerp(self, other: Point, t: Any) -> Point:
         """The point a + t (b − a); ``t`` broadcasts with the batch."""
@@ -365,10 +365,6 @@ def _append_w(a: Any, w: float) -> Any:
         return readonly(out)
     xp = num.namespace(a)
     return xp.concat([a, xp.full((*a.shape[:-1], 1), w, dtype=a.dtype)], axis=-1)
-
-
-def _distance(a: Any, b: Any) -> Any:
-    return _vec.norm(_vec.sub(a, b))
 
 
 def _require_nonzero(value: Any, name: str | None) -> None:

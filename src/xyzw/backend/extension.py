@@ -1,0 +1,126 @@
+"""The compiled extension's loader: the kernels of the catalogue as C, built when xyzw was installed.
+
+``tools/generate_extension.py`` traces every kernel signature of
+:mod:`xyzw.kernels.catalogue` into C when the package is built, and the build
+backend compiles that C into one CPython extension, ``xyzw._ext``. Nothing is
+generated, compiled, cached or loaded here at run time beyond importing it.
+
+The extension holds, for each signature, a loop over a flat batch (float64 and
+float32 arrays; each input either one value per element or one value for the
+whole batch) and a function of one value's floats. :func:`run` and
+:func:`scalar` find them by the signature's name (:func:`signature`); where
+there is none, the caller runs the kernel itself, on NumPy component arrays or
+Python floats, and gets the same numbers.
+
+The extension is not used when ``XYZW_PURE=1`` is set, when it was not built
+(an sdist installed where there is no C compiler), or when it was built from
+other kernel sources than those installed (an editable install whose kernels
+were edited since: ``pip install -e .`` builds it again). :func:`status` says which.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import importlib
+import os
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+_state: dict[str, Any] = {}
+
+
+def signature(name: str, widths: tuple[int, ...], static: dict[str, Any], dyn: tuple[str, ...]) -> str:
+    """The catalogue's name of a kernel signature: the kernel's dotted name, its inputs' widths, its fixed
+    parameters and the names of the parameters given as numbers (after the inputs)."""
+    fixed = ";".join(f"{k}={static[k]!r}" for k in sorted(static))
+    return f"{name}|{','.join(map(str, widths))}|{fixed}|{','.join(dyn)}"
+
+
+def kernel_name(kernel: Any) -> str | None:
+    """``module.qualname`` of a module-level kernel (None for a lambda or a nested function)."""
+    qual = getattr(kernel, "__qualname__", None)
+    mod = getattr(kernel, "__module__", None)
+    if not qual or not mod or "<" in qual:
+        return None
+    return f"{mod}.{qual}"
+
+
+def source_hash(files: tuple[str, ...]) -> str:
+    """The hash of the kernel sources ``files`` (paths below the package) that the extension was built from."""
+    root = Path(__file__).resolve().parent.parent
+    h = hashlib.sha256()
+    for rel in files:
+        h.update(rel.encode())
+        try:
+            h.update((root / rel).read_bytes())
+        except OSError:
+            h.update(b"missing")
+    return h.hexdigest()
+
+
+def _load() -> Any:
+    """The extension module, or None (the reason in ``_state["status"]``)."""
+    if os.environ.get("XYZW_PURE", "") not in ("", "0"):
+        _state["status"] = "not used: XYZW_PURE is set"
+        return None
+    try:
+        _ext: Any = importlib.import_module("xyzw._ext")
+    except ImportError:
+        _state["status"] = "not built: the kernels run on NumPy and Python floats"
+        return None
+    if source_hash(tuple(_ext.SOURCE_FILES)) != _ext.SOURCE_HASH:
+        _state["status"] = "not used: built from other kernel sources than these (reinstall to rebuild it)"
+        return None
+    _state["status"] = "loaded"
+    _state["loops"] = {sig: i for i, sig in enumerate(_ext.LOOP_SIGNATURES)}
+    _state["widths"] = _ext.LOOP_WIDTHS
+    _state["scalars"] = dict(zip(_ext.SCALAR_SIGNATURES, _ext.SCALAR_FUNCTIONS, strict=True))
+    return _ext
+
+
+_EXT = _load()
+
+
+def status() -> str:
+    """Whether the compiled extension is in use here, and if not, why."""
+    return str(_state["status"])
+
+
+def available() -> bool:
+    return _EXT is not None
+
+
+def scalar(name: str | None, widths: tuple[int, ...], static: dict[str, Any], dyn: tuple[str, ...]) -> Any:
+    """The compiled function of one value's floats for a kernel signature, or None."""
+    if _EXT is None or name is None:
+        return None
+    return _state["scalars"].get(signature(name, widths, static, dyn))
+
+
+_F64 = np.dtype(np.float64)
+_F32 = np.dtype(np.float32)
+
+
+def run(kernel: Any, flat: Any, threads: int) -> tuple[Any, bool, int, bool] | None:
+    """The kernel over a flattened batch (:class:`xyzw.backend.lift.Flat`) by the extension: (the output
+    ``(n, k)`` in the inputs' dtype, whether all of it is finite, k, whether the kernel gives one number),
+    or None when the extension has no loop for this signature."""
+    if _EXT is None:
+        return None
+    name = kernel_name(kernel)
+    if name is None:
+        return None
+    n_pos = len(flat.inputs) - len(flat.dyn)
+    index = _state["loops"].get(signature(name, tuple(flat.widths[:n_pos]), flat.static, tuple(flat.dyn)))
+    if index is None:
+        return None
+    width, single = _state["widths"][index]
+    dtypes = {x.dtype for x in flat.inputs[:n_pos]}
+    dtype = _F32 if dtypes == {_F32} else _F64
+    args = [np.ascontiguousarray(x, dtype=dtype) for x in flat.inputs[:n_pos]]
+    args += [np.ascontiguousarray(x, dtype=_F64) for x in flat.inputs[n_pos:]]  # numbers: always float64
+    out = np.empty((flat.n, width), dtype=dtype)
+    bad = _EXT.run(index, out, threads, *args)
+    return out, not bad, width, single

@@ -1,0 +1,251 @@
+"""The compiled extension (built from the kernels when xyzw is installed) against the Python path.
+
+Every signature of the catalogue: its loop over a batch gives the NumPy path's bits (float64 and float32,
+every stride pattern, one thread or several) where the kernel calls no libm function, and its function of
+one value gives the traced kernel's Python floats within 1 ulp where one is called (bit for bit where
+none is). The loader refuses what it was not built for, and the public operations find their loops.
+"""
+
+import importlib.util
+import os
+
+import numpy as np
+import pytest
+
+import xyzw as xw
+from xyzw.backend import dispatch, extension, lift
+from xyzw.backend.trace import trace
+from xyzw.kernels import catalogue
+
+PURE = os.environ.get("XYZW_PURE", "") not in ("", "0")
+BUILT = importlib.util.find_spec("xyzw._ext") is not None
+
+needs_extension = pytest.mark.skipif(not extension.available(), reason=f"the extension: {extension.status()}")
+
+LIBM = ("math.sin(", "math.cos(", "math.tan(", "math.exp(", "math.log(", "math.atan2(", "math.hypot(", " ** ")
+
+
+def test_the_extension_is_used_wherever_it_was_built():
+    if BUILT and not PURE:
+        assert extension.status() == "loaded"
+    else:
+        assert not extension.available()
+        assert extension.status().startswith(("not used", "not built"))
+
+
+def _kernel(e):
+    mod, _, name = e.kernel.rpartition(".")
+    return getattr(importlib.import_module(mod), name)
+
+
+def _calls_libm(e):
+    k = _kernel(e)
+    n_pos = len(e.widths)
+    static, dyn = dict(e.static), e.dyn
+
+    def wrapped(*xs):
+        return k(*xs[:n_pos], **static, **dict(zip(dyn, xs[n_pos:], strict=True)))
+
+    prog, _, _ = trace(wrapped, (*e.widths, *(1,) * len(dyn)), (*(False,) * n_pos, *(True,) * len(dyn)), {})
+    return any(f in line for line in prog.lines for f in LIBM)
+
+
+def _inputs(e, n, rng):
+    """Inputs a kernel is given: unit quaternions, rotation matrices, invertible affine maps, small numbers."""
+    arrays = []
+    for w in e.widths:
+        if w == 4 and "quat" in e.kernel:
+            a = rng.standard_normal((n, 4))
+            a /= np.linalg.norm(a, axis=-1, keepdims=True)
+        elif (w == 9 and "quat" in e.kernel) or "rotation_check" in e.kernel or "kind_measures" in e.kernel:
+            q = rng.standard_normal((n, 4))
+            a = xw.Rotation.from_quat_wxyz(q).as_matrix().reshape(n, 9) * (1 + 1e-9 * rng.standard_normal((n, 1)))
+        elif w == 16:
+            m = np.tile(np.eye(4), (n, 1, 1))
+            m[:, :3, :] = rng.standard_normal((n, 3, 4))
+            if "orthogonal" in e.kernel or "similarity" in e.kernel:
+                m[:, :3, :3] = xw.Rotation.from_quat_wxyz(rng.standard_normal((n, 4))).as_matrix() * (2.0 if "similarity" in e.kernel else 1.0)
+            a = m.reshape(n, 16)
+        else:
+            a = rng.standard_normal((n, w))
+        arrays.append(a)
+    numbers = [rng.uniform(0.1, 0.9, n) if d != "tol" and d != "lock_tol" else np.full(n, 1e-12) for d in e.dyn]
+    return arrays, numbers
+
+
+def _numpy_path(e, arrays, numbers):
+    """The kernel on NumPy component arrays (the Python path of a batch), as ``(n, k)``."""
+    comps = [tuple(np.ascontiguousarray(a[:, j], dtype=np.float64) for j in range(a.shape[1])) for a in arrays]
+    params = {**dict(e.static), **dict(zip(e.dyn, (np.asarray(x, dtype=np.float64) for x in numbers), strict=True))}
+    with np.errstate(all="ignore"):
+        res = _kernel(e)(*comps, **params)
+    res = res if isinstance(res, tuple) else (res,)
+    n = arrays[0].shape[0]
+    return np.stack([np.broadcast_to(np.asarray(c, dtype=np.float64), (n,)) for c in res], axis=-1)
+
+
+def _loop(e, arrays, numbers, threads=1, dtype=np.float64):
+    index = extension._state["loops"][extension.signature(e.kernel, e.widths, dict(e.static), e.dyn)]
+    width, _ = extension._state["widths"][index]
+    n = max(a.shape[0] for a in arrays)
+    out = np.empty((n, width), dtype=dtype)
+    args = [np.ascontiguousarray(a, dtype=dtype) for a in arrays] + [np.ascontiguousarray(x, dtype=np.float64) for x in numbers]
+    extension._EXT.run(index, out, threads, *args)
+    return out
+
+
+ENTRIES = catalogue.entries()
+IDS = [extension.signature(e.kernel, e.widths, dict(e.static), e.dyn).replace("xyzw.kernels.", "") for e in ENTRIES]
+
+
+@needs_extension
+@pytest.mark.parametrize("e", ENTRIES, ids=IDS)
+def test_every_loop_gives_the_numpy_paths_numbers(e):
+    rng = np.random.default_rng(abs(hash(e.kernel)) % 2**32)
+    arrays, numbers = _inputs(e, 257, rng)
+    want = _numpy_path(e, arrays, numbers)
+    got = _loop(e, arrays, numbers)
+    if _calls_libm(e):  # the C library's functions against NumPy's
+        np.testing.assert_allclose(got, want, rtol=1e-13, atol=1e-13)
+    else:
+        np.testing.assert_array_equal(got, want)
+        assert np.array_equal(np.signbit(got), np.signbit(want))
+    # float32 arrays compute in float64 and round once, as the NumPy path computes them
+    a32 = [a.astype(np.float32) for a in arrays]
+    want32 = _numpy_path(e, a32, numbers).astype(np.float32)
+    got32 = _loop(e, a32, numbers, dtype=np.float32)
+    if _calls_libm(e):
+        np.testing.assert_allclose(got32, want32, rtol=1e-6, atol=1e-6)
+    else:
+        np.testing.assert_array_equal(got32, want32)
+    # several threads, the same bits
+    np.testing.assert_array_equal(_loop(e, arrays, numbers, threads=3), got)
+
+
+@needs_extension
+@pytest.mark.parametrize("e", ENTRIES, ids=IDS)
+def test_every_function_of_one_value_gives_the_python_floats(e):
+    rng = np.random.default_rng(abs(hash(e.kernel)) % 2**32 + 1)
+    arrays, numbers = _inputs(e, 5, rng)
+    fn = extension.scalar(e.kernel, e.widths, dict(e.static), e.dyn)
+    assert fn is not None
+    k, n_pos = _kernel(e), len(e.widths)
+    libm = _calls_libm(e)
+    for i in range(5):
+        floats = [float(x) for a in arrays for x in a[i]] + [float(x[i]) for x in numbers]
+        got = fn(*floats)
+        cuts = np.cumsum([0, *e.widths])
+        comps = [tuple(floats[cuts[j] : cuts[j + 1]]) for j in range(n_pos)]
+        want = k(*comps, **dict(e.static), **dict(zip(e.dyn, floats[cuts[-1] :], strict=True)))
+        got_t, want_t = (got, want) if isinstance(want, tuple) else ((got,), (want,))
+        g, w = np.array(got_t, dtype=np.float64), np.array(want_t, dtype=np.float64)
+        if libm:
+            assert np.all(np.abs(g - w) <= np.spacing(np.maximum(np.abs(g), np.abs(w))) + 1e-300), (g, w)
+        else:
+            np.testing.assert_array_equal(g, w)
+
+
+@needs_extension
+def test_every_stride_pattern_reads_the_same_numbers():
+    e = next(x for x in ENTRIES if x.kernel.endswith("quat.slerp"))
+    rng = np.random.default_rng(3)
+    (a, b), (t,) = _inputs(e, 100, rng)
+    full = _loop(e, [a, b], [t])
+    np.testing.assert_array_equal(_loop(e, [a[:1], b], [t]), _loop(e, [np.repeat(a[:1], 100, 0), b], [t]))  # the first broadcast
+    np.testing.assert_array_equal(_loop(e, [a, b[:1]], [t]), _loop(e, [a, np.repeat(b[:1], 100, 0)], [t]))  # another broadcast
+    np.testing.assert_array_equal(_loop(e, [a, b], [t[:1]]), _loop(e, [a, b], [np.repeat(t[:1], 100)]))  # one number for all
+    np.testing.assert_array_equal(_loop(e, [a, b], [t]), full)
+
+
+@needs_extension
+def test_a_loop_checks_every_buffer_before_it_reads_one():
+    e = next(x for x in ENTRIES if x.kernel.endswith("quat.mul"))
+    index = extension._state["loops"][extension.signature(e.kernel, e.widths, {}, ())]
+    run = extension._EXT.run
+    q, out = np.ones((10, 4)), np.empty((10, 4))
+    with pytest.raises(ValueError, match="do not match"):
+        run(index, out, 1, q, np.ones((9, 4)))
+    with pytest.raises(ValueError, match="do not match"):
+        run(index, np.empty((10, 3)), 1, q, q)
+    with pytest.raises(TypeError, match="float64 or float32"):
+        run(index, out, 1, q, np.ones((10, 4), dtype=np.int64))
+    with pytest.raises(ValueError, match="do not match"):  # float32 output, float64 input
+        run(index, out.astype(np.float32), 1, q, q)
+    with pytest.raises((BufferError, ValueError), match="contiguous"):
+        run(index, out, 1, q, np.ones((10, 8))[:, ::2])
+    with pytest.raises(TypeError, match="takes 2 inputs"):
+        run(index, out, 1, q)
+    with pytest.raises(IndexError):
+        run(10**6, out, 1, q, q)
+    with pytest.raises(TypeError):
+        extension._EXT.scalar_0(1.0)
+
+
+def test_an_extension_built_from_other_kernels_is_not_used(monkeypatch):
+    if not BUILT or PURE:
+        pytest.skip("no extension here")
+    monkeypatch.setattr(extension, "source_hash", lambda files: "another")
+    state = dict(extension._state)
+    try:
+        assert extension._load() is None
+        assert "other kernel sources" in extension.status()
+    finally:
+        extension._state.clear()
+        extension._state.update(state)
+
+
+def test_xyzw_pure_turns_the_extension_off(monkeypatch):
+    monkeypatch.setenv("XYZW_PURE", "1")
+    state = dict(extension._state)
+    try:
+        assert extension._load() is None
+        assert "XYZW_PURE" in extension.status()
+    finally:
+        extension._state.clear()
+        extension._state.update(state)
+
+
+@needs_extension
+def test_the_public_operations_find_their_loops(monkeypatch):
+    missed = []
+    real = extension.run
+
+    def run(kernel, flat, threads):
+        res = real(kernel, flat, threads)
+        if res is None:
+            missed.append((extension.kernel_name(kernel), flat.widths))
+        return res
+
+    monkeypatch.setattr(extension, "run", run)
+    rng = np.random.default_rng(1)
+    n = 50
+    R, S = xw.Rotation.random((n,), rng=rng), xw.Rotation.random((n,), rng=rng)
+    v, p = xw.Vector(rng.standard_normal((n, 3))), xw.Point(rng.standard_normal((n, 3)))
+    T = xw.Transform.from_translation(rng.standard_normal((n, 3))) @ R.as_transform()
+    A = xw.Transform.from_matrix(np.concatenate([rng.standard_normal((n, 3, 4)), np.tile([[[0, 0, 0, 1.0]]], (n, 1, 1))], 1))
+    t = rng.uniform(0, 1, n)
+    for seq, frame in (("ZYX", "intrinsic"), ("xyz", "extrinsic"), ("ZXZ", "intrinsic")):
+        R.as_euler(seq, frame=frame).to_rotation()
+        xw.Euler(rng.standard_normal((n, 3)), seq, frame=frame).to_matrix()
+    ops = [
+        lambda: R @ S, lambda: R @ v, lambda: R.apply(p.array), lambda: R.inverse(), lambda: R.as_matrix(), lambda: R.as_rotvec(),
+        lambda: R.slerp(S, t), lambda: R.nlerp(S, 0.3), lambda: R ** 0.5, lambda: R.angle, lambda: R.angle_to(S), lambda: R.as_quat_xyzw(),
+        lambda: xw.Rotation.from_quat_xyzw(R.as_quat_xyzw()), lambda: xw.Rotation.from_matrix(R.as_matrix()), lambda: xw.Rotation.from_rotvec(v.array),
+        lambda: xw.Rotation.from_two_vectors(v, p.array), lambda: R.canonical(),
+        lambda: T @ T, lambda: T @ p, lambda: T @ v, lambda: T.inverse(), lambda: A.inverse(), lambda: A @ xw.Normal(v.array),
+        lambda: v + v, lambda: v - v, lambda: v.cross(v), lambda: v.normalized(), lambda: v.dot(v), lambda: v.norm(), lambda: v.angle_to(xw.Vector(p.array)), lambda: p - p,
+        lambda: xw.linalg.inverse(A.matrix), lambda: xw.linalg.det(A.matrix),
+    ]  # fmt: skip
+    for op in ops:
+        op()
+    assert missed == []
+
+
+def test_the_dispatch_takes_the_extension_for_batches(monkeypatch):
+    """Every NumPy batch goes through the extension's loops when it is here (single values run on floats)."""
+    seen = []
+    monkeypatch.setattr(extension, "available", lambda: True)
+    monkeypatch.setattr(extension, "run", lambda kernel, flat, threads: seen.append(flat.n))
+    xw.Rotation.random((7,), rng=0) @ xw.Rotation.random((7,), rng=1)
+    assert 7 in seen
+    assert lift.flatten is not None and dispatch is not None

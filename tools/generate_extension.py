@@ -1,0 +1,281 @@
+"""Generate the C source of xyzw's compiled extension from the kernels (run by the build, not by users).
+
+Every signature of :mod:`xyzw.kernels.catalogue` is traced (:mod:`xyzw.backend.trace`) into straight-line
+code, which becomes C twice over:
+
+* a loop over a flat batch, for float64 and for float32 arrays (the arithmetic in double either way, as the
+  NumPy path computes float32 batches in float64 and rounds once), with each input either one value per
+  element or one value for the whole batch. The usual stride patterns get their own copy of the loop, so
+  that the compiler sees constant strides; any other pattern takes a copy with strides read at run time;
+* a function of one value's floats, which returns the result as Python floats.
+
+The C is compiled without floating-point contraction (``-ffp-contract=off``) and without fast-math, so each
+``+ - * /`` and ``sqrt`` rounds as it does on Python floats and NumPy arrays; ``sin``, ``atan2`` and the
+other functions are the C library's, as Python's ``math`` module calls them.
+
+    python tools/generate_extension.py OUT_DIR      # writes OUT_DIR/_ext*.c
+"""
+
+from __future__ import annotations
+
+import hashlib
+import importlib
+import sys
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT / "src"))
+
+from xyzw.backend.extension import signature, source_hash  # noqa: E402
+from xyzw.backend.trace import Tracer, literal, trace  # noqa: E402
+from xyzw.kernels import catalogue  # noqa: E402
+
+PARTS = 4  # source files, compiled in parallel
+
+
+@dataclass
+class Traced:
+    sig: str
+    lines: list[str]
+    booleans: list[bool]
+    in_names: list[list[str]]  # per input (the arrays, then the numbers)
+    n_arrays: int
+    refs: list[str]  # per output component: a name or a literal
+    flags: list[bool]  # per output component: a boolean
+    single: bool  # the kernel gives one number, not a tuple
+
+
+def resolve(dotted: str) -> Any:
+    mod, _, name = dotted.rpartition(".")
+    obj: Any = importlib.import_module(mod)
+    for part in name.split("."):
+        obj = getattr(obj, part)
+    return obj
+
+
+def trace_entry(e: catalogue.Entry) -> Traced:
+    kernel = resolve(e.kernel)
+    n_pos = len(e.widths)
+    static, dyn = dict(e.static), tuple(e.dyn)
+
+    def wrapped(*xs: Any) -> Any:
+        return kernel(*xs[:n_pos], **static, **dict(zip(dyn, xs[n_pos:], strict=True)))
+
+    widths = (*e.widths, *(1,) * len(dyn))
+    bare = (*(False,) * n_pos, *(True,) * len(dyn))
+    prog, names, out = trace(wrapped, widths, bare, {})
+    outs = out if isinstance(out, tuple) else (out,)
+    refs, flags = [], []
+    for o in outs:
+        if isinstance(o, Tracer):
+            refs.append(o.name)
+            flags.append(o.boolean)
+        elif isinstance(o, (bool, int, float)):
+            refs.append(literal(float(o)))
+            flags.append(False)
+        else:
+            raise TypeError(f"{e.kernel}: output {o!r} is not traceable")
+    return Traced(signature(e.kernel, tuple(e.widths), static, dyn), prog.lines, prog.booleans, names, n_pos, refs, flags, not isinstance(out, tuple))
+
+
+_C_NAMES = {"math.nan": "NAN", "math.inf": "INFINITY", "math.": "", "True": "1", "False": "0"}
+
+
+def c_expr(expr: str) -> str:
+    """One traced right-hand side (names, literals, operators, selects, math calls) as C."""
+    if expr.startswith("(") and " if " in expr:  # "(a if c else b)": operands are names or literals
+        a, rest = expr[1:-1].split(" if ", 1)
+        c, b = rest.split(" else ", 1)
+        expr = f"({c} ? {a} : {b})"
+    elif expr.startswith(("max(", "min(")):  # Python's max(a, b) is b if b > a else a (NaN and -0.0 included)
+        a, b = expr[4:-1].split(", ")
+        expr = f"({b} {'>' if expr[1] == 'a' else '<'} {a} ? {b} : {a})"
+    elif expr.startswith("not "):
+        expr = f"!{expr[4:]}"
+    elif " ** " in expr:
+        a, b = expr.split(" ** ")
+        expr = f"pow({a}, {b})"
+    for py, c in _C_NAMES.items():
+        expr = expr.replace(py, c)
+    return expr
+
+
+def statements(t: Traced) -> list[str]:
+    out = []
+    for line, boolean in zip(t.lines, t.booleans, strict=True):
+        name, expr = line.split(" = ", 1)
+        out.append(f"const {'int' if boolean else 'double'} {name} = {c_expr(expr)};")
+    return out
+
+
+def loop_source(i: int, t: Traced, ctype: str) -> str:
+    """The loop of entry ``i`` over arrays of ``ctype``: an inline body with strides as arguments, and the
+    copies of it that the dispatcher picks (constant strides for the usual patterns, run-time ones else)."""
+    suffix = "f64" if ctype == "double" else "f32"
+    n_in = len(t.in_names)
+    width = len(t.refs)
+    types = [ctype if j < t.n_arrays else "double" for j in range(n_in)]
+    params = "".join(f"const {types[j]} *restrict p{j}, int64_t s{j}, " for j in range(n_in))
+    body = [f"const double {c} = (double)p{j}[s{j} * k + {m}];" for j, comps in enumerate(t.in_names) for m, c in enumerate(comps)]
+    body += statements(t)
+    finite = []
+    for m, (ref, boolean) in enumerate(zip(t.refs, t.flags, strict=True)):
+        body.append(f"const {ctype} o{m} = ({ctype})({c_expr(ref)});")
+        body.append(f"out[{width} * k + {m}] = o{m};")
+        if not boolean and ref[0] in "ta":  # a traced value (a literal is finite)
+            finite.append(f"(o{m} - o{m})")
+    if finite:  # r - r is NaN exactly when r is inf or NaN
+        body.append(f"const {ctype} nf = {' + '.join(finite)};")
+        body.append("bad |= nf != nf;")
+    inner = "".join(f"        {s}\n" for s in body)
+    fn = f"body_{i}_{suffix}"
+    src = (
+        f"static XYZW_INLINE int {fn}({params}{ctype} *restrict out, int64_t lo, int64_t hi) {{\n"
+        f"    int bad = 0;\n    for (int64_t k = lo; k < hi; k++) {{\n{inner}    }}\n    return bad;\n}}\n\n"
+    )
+    widths = [len(c) for c in t.in_names]
+
+    def call(strides: list[str]) -> str:
+        args = "".join(f"(const {types[j]} *)p[{j}], {strides[j]}, " for j in range(n_in))
+        return f"    return {fn}({args}({ctype} *)out, lo, hi);\n"
+
+    head = "(void *const *p, const int64_t *st, void *out, int64_t lo, int64_t hi)"
+    # every array one value per element, every number one for the batch
+    usual = [str(widths[j]) if j < t.n_arrays else "0" for j in range(n_in)]
+    src += f"static XYZW_CLONES int loop_{i}_{suffix}_usual{head} {{\n    (void)st;\n{call(usual)}}}\n\n"
+    if t.n_arrays >= 2:  # the first array one value for the batch (one rotation applied to many vectors)
+        first = ["0", *usual[1:]]
+        src += f"static XYZW_CLONES int loop_{i}_{suffix}_first{head} {{\n    (void)st;\n{call(first)}}}\n\n"
+    src += f"static XYZW_CLONES int loop_{i}_{suffix}_any{head} {{\n{call([f'st[{j}]' for j in range(n_in)])}}}\n\n"
+    return src
+
+
+def scalar_source(i: int, t: Traced) -> str:
+    """``scalar_i(*floats)``: the kernel on one value's floats, returning a Python float or a tuple."""
+    args = [c for comps in t.in_names for c in comps]
+    n = len(args)
+    body = "".join(f"    const double {a} = x[{m}];\n" for m, a in enumerate(args))
+    body += "".join(f"    {s}\n" for s in statements(t))
+
+    def box(ref: str, boolean: bool) -> str:
+        return f"PyBool_FromLong({c_expr(ref)})" if boolean else f"PyFloat_FromDouble({c_expr(ref)})"
+
+    if t.single:
+        body += f"    return {box(t.refs[0], t.flags[0])};\n"
+    else:
+        body += f"    PyObject *out = PyTuple_New({len(t.refs)});\n    if (out == NULL) return NULL;\n"
+        for m, (ref, boolean) in enumerate(zip(t.refs, t.flags, strict=True)):
+            body += f"    PyObject *o{m} = {box(ref, boolean)};\n    if (o{m} == NULL) {{ Py_DECREF(out); return NULL; }}\n"
+            body += f"    PyTuple_SET_ITEM(out, {m}, o{m});\n"
+        body += "    return out;\n"
+    return (
+        f"PyObject *xyzw_scalar_{i}(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {{\n"
+        f"    (void)self;\n    double x[{max(n, 1)}];\n"
+        f"    if (xyzw_read_args(args, nargs, {n}, x) < 0) return NULL;\n{body}}}\n\n"
+    )
+
+
+PRELUDE = r"""/* Generated by tools/generate_extension.py from xyzw's kernels: do not edit. */
+#define PY_SSIZE_T_CLEAN
+#include <Python.h>
+#include <math.h>
+#include <stdint.h>
+
+#if defined(__GNUC__)
+#define XYZW_INLINE inline __attribute__((always_inline))
+#else
+#define XYZW_INLINE __forceinline
+#endif
+/* code for the CPU found at run time (gcc's function multi-versioning, on x86-64 Linux) */
+#if defined(__x86_64__) && defined(__linux__) && defined(__GNUC__) && !defined(__clang__)
+#define XYZW_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define XYZW_CLONES
+#endif
+#if !defined(__STDC_VERSION__) || defined(_MSC_VER)
+#define restrict __restrict
+#endif
+
+typedef int (*xyzw_loop)(void *const *p, const int64_t *st, void *out, int64_t lo, int64_t hi);
+int xyzw_read_args(PyObject *const *args, Py_ssize_t nargs, Py_ssize_t n, double *x);
+"""
+
+
+def part_source(items: list[tuple[int, Traced]]) -> str:
+    src = [PRELUDE]
+    for i, t in items:
+        src.append(loop_source(i, t, "double"))
+        src.append(loop_source(i, t, "float"))
+        src.append(scalar_source(i, t))
+        loops = []
+        for suffix in ("f64", "f32"):
+            first = f"loop_{i}_{suffix}_first" if t.n_arrays >= 2 else "NULL"
+            loops.append(f"loop_{i}_{suffix}_usual, {first}, loop_{i}_{suffix}_any")
+        src.append(f"const xyzw_loop xyzw_loops_{i}[6] = {{{', '.join(loops)}}};\n\n")
+    return "".join(src)
+
+
+def main_source(traced: list[Traced], files: tuple[str, ...], digest: str) -> str:
+    decls = "".join(
+        f"extern const xyzw_loop xyzw_loops_{i}[6];\nPyObject *xyzw_scalar_{i}(PyObject *, PyObject *const *, Py_ssize_t);\n"
+        for i in range(len(traced))
+    )
+    entries = ",\n".join(
+        f"    {{xyzw_loops_{i}, {len(t.in_names)}, {t.n_arrays}, {len(t.refs)}, {{{', '.join(str(len(c)) for c in t.in_names)}}}}}"
+        for i, t in enumerate(traced)
+    )
+    methods = "".join(f'    {{"scalar_{i}", (PyCFunction)(void (*)(void))xyzw_scalar_{i}, METH_FASTCALL, NULL}},\n' for i in range(len(traced)))
+    max_in = max(len(t.in_names) for t in traced)
+    template = (Path(__file__).parent / "extension_main.c").read_text()
+    return (
+        template.replace("/*DECLS*/", decls)
+        .replace("/*ENTRIES*/", entries)
+        .replace("/*METHODS*/", methods)
+        .replace("/*MAX_IN*/", str(max_in))
+        .replace("/*N_ENTRIES*/", str(len(traced)))
+        .replace("/*LOOP_SIGNATURES*/", ",\n".join(f"    {_c_string(t.sig)}" for t in traced))
+        .replace("/*LOOP_WIDTHS*/", ", ".join(f"{len(t.refs)}, {int(t.single)}" for t in traced))
+        .replace("/*SOURCE_FILES*/", ", ".join(_c_string(f) for f in files))
+        .replace("/*N_SOURCE_FILES*/", str(len(files)))
+        .replace("/*SOURCE_HASH*/", _c_string(digest))
+    )
+
+
+def _c_string(s: str) -> str:
+    return '"' + s.replace("\\", "\\\\").replace('"', '\\"') + '"'
+
+
+def generate(out_dir: Path) -> list[Path]:
+    entries = catalogue.entries()
+    traced = [trace_entry(e) for e in entries]
+    sigs = [t.sig for t in traced]
+    if len(set(sigs)) != len(sigs):
+        raise ValueError("the catalogue names a signature twice")
+    files = catalogue.source_files()
+    digest = source_hash(files)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    items = list(enumerate(traced))
+    paths = []
+    # the long kernels spread over the parts, so that they compile in about the same time
+    order = sorted(items, key=lambda it: -len(it[1].lines))
+    parts: list[list[tuple[int, Traced]]] = [[] for _ in range(PARTS)]
+    for k, it in enumerate(order):
+        parts[k % PARTS].append(it)
+    for k, part in enumerate(parts):
+        paths.append(_write(out_dir / f"_ext_part{k}.c", part_source(sorted(part, key=lambda it: it[0]))))
+    paths.append(_write(out_dir / "_ext_main.c", main_source(traced, files, digest)))
+    return paths
+
+
+def _write(path: Path, text: str) -> Path:
+    """Write ``text`` unless the file holds it already (an unchanged part is not compiled again)."""
+    if not path.exists() or path.read_text() != text:
+        path.write_text(text)
+    return path
+
+
+if __name__ == "__main__":
+    for p in generate(Path(sys.argv[1] if len(sys.argv) > 1 else "build/generated")):
+        print(p, hashlib.sha256(p.read_bytes()).hexdigest()[:12])

@@ -20,8 +20,6 @@ import timeit
 import numpy as np
 
 import xyzw as xw
-from xyzw.backend import compiled_scalar as _compiled_scalar
-from xyzw.backend import dispatch as _value
 
 # each peer: the modules its statements use (namespace name -> module) and its statement per row
 PEERS = {
@@ -73,9 +71,7 @@ def cases():
 
 def _time(stmt, ns, repeats):
     code = compile(stmt, "<construction>", "eval")
-    for _ in range(_value.COMPILE_AFTER + 1):  # as bench/xyzw_plugin.py: compiled kernels built or loaded first
-        eval(code, ns)
-    _compiled_scalar.wait()
+    eval(code, ns)  # a traced function is looked up on its first call
     t = timeit.Timer(stmt, globals=ns)
     number = max(1, int(0.02 / max(t.timeit(number=10) / 10, 1e-9)))
     return statistics.median(x / number for x in t.repeat(repeat=repeats, number=number)) * 1e9

@@ -21,7 +21,7 @@ import tempfile
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
-XYZW = ("xyzw", "xyzw-nofast", "xyzw-numpy")
+XYZW = ("xyzw", "xyzw-numpy")
 SLOW_PEERS = ("scipy", "pytransform3d", "pyrr")
 SCALAR_PEERS = ("scipy", "pyrr", "transforms3d", "pytransform3d", "spatialmath")
 
@@ -42,9 +42,9 @@ def verdict(t: float | None, slow: list[dict]) -> str:
 def batch_table(res: dict, out: list[str]) -> None:
     rows = [r for r in res["batch"] if "median_s" in r and r.get("check", "").startswith(("ok", "ref"))]
     out += ["## Batch, N = {:,} float64".format(rows[0]["n"] if rows else 0), "",
-            "| op | floor ms | xyzw ms (× floor) | xyzw-nofast ms | xyzw-numpy ms | fastest peer | peer ms (× floor) | xyzw / peer "
-            "| nofast faster than scipy, pytransform3d, pyrr (the fastest of them, ms) | numpy faster than them |",
-            "|---|---:|---:|---:|---:|---|---:|---:|:---:|:---:|"]  # fmt: skip
+            "| op | floor ms | xyzw ms (× floor) | xyzw-numpy ms | fastest peer | peer ms (× floor) | xyzw / peer "
+            "| numpy path faster than scipy, pytransform3d, pyrr (the fastest of them, ms) |",
+            "|---|---:|---:|---:|---|---:|---:|:---:|"]  # fmt: skip
     ops = dict.fromkeys(r["op"] for r in rows)
     for op in ops:
         rs = [r for r in rows if r["op"] == op]
@@ -61,17 +61,16 @@ def batch_table(res: dict, out: list[str]) -> None:
             continue
         best = min(peers, key=lambda r: r["median_s"])
         slow = [r for r in peers if r["impl"].split("(")[0].split("-")[0] in SLOW_PEERS]
-        nofast, numpy_only = mine.get("xyzw-nofast"), mine.get("xyzw-numpy")
-
-        beats, beats_numpy = verdict(nofast, slow), verdict(numpy_only, slow)
+        numpy_only = mine.get("xyzw-numpy")
+        beats_numpy = verdict(numpy_only, slow)
         if slow:  # the one to beat, so that a "no" says by how much
             quickest = min(slow, key=lambda r: r["median_s"])
-            beats += f" ({quickest['impl']} {quickest['median_s'] * 1e3:.1f})"
+            beats_numpy += f" ({quickest['impl']} {quickest['median_s'] * 1e3:.1f})"
         out.append(
             f"| {op} | {floor * 1e3:.2f} | {mine['xyzw'] * 1e3:.2f} ({mine['xyzw'] / floor:.1f}) | "
-            f"{(nofast or float('nan')) * 1e3:.2f} | {(numpy_only or float('nan')) * 1e3:.2f} | "
+            f"{(numpy_only or float('nan')) * 1e3:.2f} | "
             f"{best['impl']} | {best['median_s'] * 1e3:.2f} ({best['median_s'] / floor:.1f}) | "
-            f"{mine['xyzw'] / best['median_s']:.2f} | {beats} | {beats_numpy} |"
+            f"{mine['xyzw'] / best['median_s']:.2f} | {beats_numpy} |"
         )
 
 
@@ -102,6 +101,7 @@ def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--n", type=int, default=1_000_000)
     ap.add_argument("--repeats", type=int, default=5)
+    ap.add_argument("--json", default=None, help="keep the raw results (bench/results.json is what docs/performance.md is made from)")
     ap.add_argument("--out", default=None, help="also write the tables to this markdown file (docs/performance.md embeds them)")
     a = ap.parse_args()
     with tempfile.TemporaryDirectory() as d:
@@ -110,6 +110,8 @@ def main() -> None:
                "-n", str(a.n), "--repeats", str(a.repeats), "--json", str(js)]  # fmt: skip
         subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
         res = json.loads(js.read_text())
+    if a.json:
+        Path(a.json).write_text(json.dumps(res, indent=1))
     env = res.get("env", {})
     out = [
         "# Performance",

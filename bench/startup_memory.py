@@ -1,15 +1,15 @@
-"""The three targets of the performance issue that are not ratios: import time, first fused call, peak memory.
+"""The targets of the ahead-of-time issue that are not ratios: import time, the first call of each operation in
+a new process, files written by computing, and peak memory.
 
     .venv/bin/python bench/startup_memory.py [--runs 8]
 
-- ``import xyzw``: wall time of the import in a fresh interpreter, best of ``runs``
-  (the interpreter's own start-up subtracted), and NumPy's share of it.
-- First fused call with a warm cache: in a fresh interpreter that has imported
-  xyzw, the first ``Rotation.apply`` on 10⁵ vectors (a fused loop), best of
-  ``runs`` after one run to warm the cache, and whether that call imported numba
-  (it does not when the loop's native library is in the cache).
-- Peak memory: resident set of a fresh interpreter that applies a transform to
-  10⁷ points (input 240 MB, output 240 MB), with and without the fused loops.
+- ``import xyzw``: wall time of the import in a fresh interpreter, best of ``runs``, and NumPy's share.
+- First calls: in a fresh interpreter with an empty ``HOME`` (and no cache folder), each of eight batch
+  operations on 10⁶ elements timed on its first and its second call; the extra time of the first call, and
+  the script of all eight cold against the same script run again in the same process (warm).
+- Files: what the cold script wrote under its ``HOME`` (nothing, as nothing is compiled or cached).
+- Peak memory: resident set of a fresh interpreter that applies a transform to 10⁷ points (input 240 MB,
+  output 240 MB), with and without the compiled loops.
 """
 
 from __future__ import annotations
@@ -19,6 +19,8 @@ import json
 import os
 import subprocess
 import sys
+import tempfile
+from pathlib import Path
 
 _IMPORT = """
 import time
@@ -32,16 +34,31 @@ print(t1 - t0, t2 - t0)
 
 _FIRST = """
 import time, numpy as np, xyzw as xw
-r = xw.Rotation.from_quat_wxyz([0.9, 0.1, 0.2, 0.3])
-v = np.random.default_rng(0).standard_normal((100_000, 3))
-import sys
+rng = np.random.default_rng(0)
+n = 1_000_000
+q1, q2 = rng.standard_normal((n, 4)), rng.standard_normal((n, 4))
+v = rng.standard_normal((n, 3))
+R1, R2 = xw.Rotation.from_quat_wxyz(q1), xw.Rotation.from_quat_wxyz(q2)
+M = R1.as_matrix()
+T = xw.Transform.from_translation(v) @ R1.as_transform()
+ops = [
+    lambda: R1 @ R2, lambda: R1.apply(v), lambda: R1.as_matrix(), lambda: xw.Rotation.from_matrix(M),
+    lambda: R1.as_euler("ZYX", frame="intrinsic"), lambda: R1.slerp(R2, 0.3), lambda: T.inverse(), lambda: T.apply_points(v),
+]
+def script():
+    t = time.perf_counter()
+    for op in ops:
+        op()
+    return time.perf_counter() - t
+firsts, seconds = [], []
 t0 = time.perf_counter()
-r.apply(v)
-t2 = time.perf_counter()
-r.apply(v)
-t3 = time.perf_counter()
-print(float("numba" in sys.modules), t2 - t0, t3 - t2)
+for op in ops:
+    a = time.perf_counter(); op(); b = time.perf_counter(); op(); c = time.perf_counter()
+    firsts.append(b - a); seconds.append(c - b)
+print(*firsts, *seconds)
 """
+
+_SCRIPT = _FIRST.split("firsts, seconds")[0] + "print(script(), min(script() for _ in range(3)))\n"
 
 _MEMORY = """
 import resource, numpy as np, xyzw as xw
@@ -53,8 +70,8 @@ print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024, p.nbytes, out.n
 """
 
 
-def _run(code: str) -> list[float]:
-    res = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True, env={**os.environ})
+def _run(code: str, env: dict[str, str] | None = None) -> list[float]:
+    res = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True, env=env or {**os.environ})
     return [float(x) for x in res.stdout.split()]
 
 
@@ -64,22 +81,28 @@ def main() -> None:
     args = ap.parse_args()
     imports = [_run(_IMPORT) for _ in range(args.runs)]
     numpy_s, total_s = min(imports, key=lambda r: r[1])
-    _run(_FIRST)  # warms the cache
-    firsts = [_run(_FIRST) for _ in range(args.runs)]
-    numba_imported, first_s, second_s = min(firsts, key=lambda r: r[1])
-    peak_fused, nin, nout = _run(_MEMORY.format(fused=True))
+    with tempfile.TemporaryDirectory() as home:
+        env = {**os.environ, "HOME": home, "XDG_CACHE_HOME": os.path.join(home, ".cache")}
+        timings = _run(_FIRST, env)
+        cold, warm = _run(_SCRIPT, env)
+        written = sorted(str(p.relative_to(home)) for p in Path(home).rglob("*"))
+    k = len(timings) // 2
+    extra = [round((f - s) * 1e3, 2) for f, s in zip(timings[:k], timings[k:], strict=True)]
+    peak_ext, nin, nout = _run(_MEMORY.format(fused=True))
     peak_plain, _, _ = _run(_MEMORY.format(fused=False))
     report = {
         "import_ms": round(total_s * 1e3, 1),
         "import_numpy_ms": round(numpy_s * 1e3, 1),
-        "first_fused_call_ms": round(first_s * 1e3, 1),
-        "first_call_imported_numba": bool(numba_imported),
-        "second_call_ms": round(second_s * 1e3, 2),
-        "peak_rss_MB_fused": round(peak_fused / 1e6),
+        "first_call_extra_ms_per_op": extra,
+        "first_call_extra_ms_max": max(extra),
+        "script_of_8_cold_ms": round(cold * 1e3, 1),
+        "script_of_8_warm_ms": round(warm * 1e3, 1),
+        "cold_over_warm": round(cold / warm, 2),
+        "files_written_under_home": written,
+        "peak_rss_MB_extension": round(peak_ext / 1e6),
         "peak_rss_MB_numpy": round(peak_plain / 1e6),
         "input_MB": round(nin / 1e6),
         "output_MB": round(nout / 1e6),
-        "limit_MB": round(2 * (nin + nout) / 1e6),
     }
     print(json.dumps(report, indent=1))
 

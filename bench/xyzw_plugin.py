@@ -1,10 +1,9 @@
 """xyzw's entries for bench/peers_bench.py: every batch and scalar operation through the public API.
 
 Conversion of the inputs into xyzw values happens in setup and is not timed,
-as for every peer. ``xyzw`` uses the fused loops compiled by numba (the
-``fast`` extra); ``xyzw-nofast`` what an installation without the extra runs
-where a C compiler is found (the same loops compiled as C); ``xyzw-numpy`` the
-NumPy component path (no extra, no compiler).
+as for every peer. ``xyzw`` runs the compiled extension built with the
+package; ``xyzw-numpy`` the NumPy component path that runs where it is not
+built (``XYZW_PURE=1``; the same numbers).
 """
 
 from __future__ import annotations
@@ -12,20 +11,20 @@ from __future__ import annotations
 import numpy as np
 
 import xyzw as xw
-from xyzw.backend import compiled_scalar as _compiled_scalar
-from xyzw.backend import dispatch as _value
-from xyzw.backend import fused as _fused
+from xyzw.backend import extension
 
 
 def _q(r):
     return np.asarray(r.wxyz)
 
 
-MODES = {"xyzw": (True, "numba"), "xyzw-nofast": (True, "c"), "xyzw-numpy": (False, "")}
+MODES = {"xyzw": True, "xyzw-numpy": False}
+if not extension.available():
+    raise SystemExit(f"bench: the compiled extension is {extension.status()}")
 
 
 def _mode(impl):
-    enabled, backend = MODES[impl]
+    enabled = MODES[impl]
 
     def wrap(make):
         def setup(d):
@@ -33,14 +32,11 @@ def _mode(impl):
             fn, canon = out if isinstance(out, tuple) else (out, None)
 
             def run():
-                before = _fused._state["backend"]
                 xw.set_fused(enabled)
-                _fused._state["backend"] = backend  # XYZW_FUSED_BACKEND's setting, per implementation
                 try:
                     return fn()
                 finally:
                     xw.set_fused(True)
-                    _fused._state["backend"] = before
 
             return (run, canon) if canon else run
 
@@ -114,12 +110,8 @@ def register_impls(pb):
         def setup(s, op=op):
             table, ns = _scalar(s)
             stmt, canon = table[op]
-            # warm-up, as numba's compilation is not timed either: a kernel that the scalar path compiles
-            # (xyzw.backend.compiled_scalar) is built, or loaded from the cache, after it has run often enough
             code = compile(stmt, "<scalar>", "eval")
-            for _ in range(_value.COMPILE_AFTER + 1):
-                eval(code, ns)
-            _compiled_scalar.wait()
+            eval(code, ns)  # a traced function is looked up on its first call
             return stmt, ns, canon
 
         pb.register("scalar", op, "xyzw")(setup)

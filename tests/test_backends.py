@@ -253,107 +253,10 @@ def test_sympy_reproduces_the_course_formulas():
     assert math.isclose(float(vec.norm((3.0, 4.0, 0.0))), 5.0)
 
 
-def use_backend(monkeypatch, name):
-    """Run the fused loops on ``name`` ("numba" or "c", the C compiler's loops), or skip where it is missing."""
-    from xyzw.backend import fused as _fused
-
-    monkeypatch.setitem(_fused._state, "backend", name)
-    if _fused.backend() != name:
-        pytest.skip(f"no {name} backend here")
-
-
-# the C loops call libm for these; NumPy has SIMD versions of its own (atan2 among them), which may round differently
-_LIBM_ONLY = ("sin(", "cos(", "tan(", "exp(", "log(", "pow(", "atan2(", "hypot(")
-
-
-@pytest.mark.parametrize("backend", ["numba", "c"])
-@pytest.mark.parametrize("name", sorted(KERNELS))
-def test_fused_loops_agree_with_the_component_path(name, backend, monkeypatch):
-    from xyzw.backend import fused as _fused
-
-    use_backend(monkeypatch, backend)
-    kernel, specs = KERNELS[name]
-    n = 25_000
-    big = np.random.default_rng(5)
-
-    def make_big(spec):
-        k = spec[0] if spec else None
-        if k == "q":
-            q = big.standard_normal((n, 4))
-            return q / np.linalg.norm(q, axis=-1, keepdims=True)
-        if k == "aff":
-            m = np.tile(np.eye(4), (n, 1, 1))
-            m[:, :3, :] = big.standard_normal((n, 3, 4))
-            return m.reshape(n, 16)
-        if k == "rot":
-            return xw.Rotation.random(n, rng=big).as_matrix().reshape(n, 9)
-        if k is None:
-            return big.uniform(-2, 2, (n, 1))
-        return big.standard_normal((n, k))
-
-    inputs = [make_big(s) for s in specs]
-    scalar = tuple(not s for s in specs)
-
-    def wrapped(*xs):
-        return kernel(*[x[0] if bare else x for x, bare in zip(xs, scalar, strict=True)])
-
-    ran = _fused.run(wrapped, tuple(inputs), {})
-    assert ran is not None
-    fused, finite = ran
-    assert finite == bool(np.isfinite(fused).all())
-    ref = flatten_n(wrapped(*[tuple(a[:, i] for i in range(a.shape[1])) for a in inputs]), n)
-    np.testing.assert_allclose(fused.reshape(ref.shape), ref, rtol=1e-13, atol=1e-13)
-    k = len(inputs)
-    loop, _, _ = _fused.compiled(wrapped, tuple(a.shape[1] for a in inputs), (False,) * k, {}, (), (1,) * k)  # the loop that ran
-    if backend == "c" and not any(f in loop.c_source for f in _LIBM_ONLY):
-        # each operation rounds as in NumPy: no contraction into FMA, no fast-math
-        np.testing.assert_array_equal(fused.reshape(ref.shape), ref)
-
-
 def flatten_n(res, n):
     if isinstance(res, tuple):
         return np.stack([np.broadcast_to(np.asarray(c, dtype=np.float64), (n,)) for c in res], axis=-1)
     return np.broadcast_to(np.asarray(res, dtype=np.float64), (n,))
-
-
-@pytest.mark.parametrize("backend", ["numba", "c"])
-def test_public_operations_agree_fused_and_unfused(backend, monkeypatch):
-    from xyzw.backend import fused as _fused
-
-    use_backend(monkeypatch, backend)
-
-    r = xw.Rotation.random(30_000, rng=3)
-    v = np.random.default_rng(4).standard_normal((30_000, 3))
-    T = xw.Transform.from_translation(v) @ xw.Transform.from_rotation(r)
-    results = []
-    for enabled in (True, False):
-        xw.set_fused(enabled)
-        try:
-            results.append([
-                r.apply(v), (r @ r).wxyz, r.as_matrix(), r.as_euler("ZYX", frame="intrinsic").angles,
-                xw.Rotation.from_matrix(r.as_matrix()).wxyz, r.slerp(r.inverse(), 0.3).wxyz,
-                (T @ T).matrix, T.inverse().matrix, T.apply_points(v), xw.linalg.inverse(T.matrix),
-            ])  # fmt: skip
-        finally:
-            xw.set_fused(True)
-    assert _fused.available()
-    for a, b in zip(*results, strict=True):
-        np.testing.assert_allclose(a, b, rtol=1e-13, atol=1e-13)
-
-
-def test_fused_path_falls_back_when_it_cannot_compile(monkeypatch, tmp_path):
-    pytest.importorskip("numba")
-    from xyzw.backend import fused as _fused
-
-    def broken(*args, **kwargs):
-        raise RuntimeError("no compiler today")
-
-    monkeypatch.setattr(_fused, "compiled", broken)
-    monkeypatch.setattr(_fused, "_unfusable", set())  # restored afterwards: other tests keep the fused path
-    q = np.random.default_rng(0).standard_normal((30_000, 4))
-    r = xw.Rotation.from_quat_wxyz(q)  # falls back to the component path
-    np.testing.assert_allclose(np.linalg.norm(r.wxyz, axis=-1), 1, atol=1e-15)
-    assert _fused.run(quat.normalize, (q,), {}) is None
 
 
 @pytest.mark.parametrize("name", sorted(KERNELS))
@@ -419,174 +322,24 @@ def test_blocked_public_operations_match_the_whole_array_path(monkeypatch):
     assert blocked[4].dtype == np.float32 and blocked[6].dtype == np.float32  # computed in float64, rounded once
 
 
-def _euler_zyx(q):
-    return quat.to_euler(q, (2, 1, 0), True, 5e-15)[:3]
-
-
-@pytest.mark.parametrize(
-    "kernel, reference",
-    [
-        (quat.normalize, lambda q: q / np.linalg.norm(q, axis=-1, keepdims=True)),
-        # four atan2 and two hypot: libm's are scalar calls, the fused loops' own are branch-free
-        (_euler_zyx, lambda q: np.stack(_euler_zyx(tuple(q.T)), axis=-1)),
-    ],
-    ids=["normalize", "to_euler"],
-)
-def test_fused_loops_are_vectorised(kernel, reference, monkeypatch):
-    """The loops read and write with compile-time strides, which LLVM turns into SIMD code."""
-    pytest.importorskip("numba")
-    import platform
-
-    from xyzw.backend import fused as _fused
-
-    use_backend(monkeypatch, "numba")
-
-    if platform.machine().lower() not in ("x86_64", "amd64"):
-        pytest.skip("the SIMD check reads x86-64 LLVM IR")
-    q = np.random.default_rng(12).standard_normal((64, 4))
-    q /= np.linalg.norm(q, axis=-1, keepdims=True)
-    loop, width, _scalar_out = _fused.compiled(kernel, (4,), (False,), {}, (), (1,))
-    ns: dict = {}
-    exec(compile(loop.njit_source.replace("cache=True", "cache=False"), "fused_loop", "exec"), ns)  # numba cannot inspect cached code
-    out = np.empty((64, width))
-    ns["loop"](q, out)
-    exec(compile(loop.cfunc_source, "fused_cfunc", "exec"), ns)  # the native library's code
-    for ir in ("".join(ns["loop"].inspect_llvm().values()), ns["cloop"].inspect_llvm()):
-        assert " x double>" in ir  # vector registers of doubles
-        assert "@atan2" not in ir and "@hypot" not in ir
-    ran = np.empty((64, width))
-    assert loop(q, ran) is False  # the native library where it could be built, else numba's loop
-    np.testing.assert_array_equal(ran, out)
-    np.testing.assert_allclose(out, reference(q), rtol=1e-14, atol=1e-15)
-
-
-def test_large_batches_run_in_spans_that_agree_with_one_loop(monkeypatch):
-    """Batches past XYZW_FUSED_PARALLEL_MIN run the same loop over several threads, bit for bit: a native
-    loop's threads claim chunks as they go, numba's own function runs one span per thread."""
-    pytest.importorskip("numba")
-    from xyzw.backend import fused as _fused
-    from xyzw.backend import lift as _lift
-
-    q = np.random.default_rng(13).standard_normal((30_001, 4))
-    one = np.asarray(_fused.run(quat.mul, (q, q[:1]), {})[0])
-    chunked, calls = [], []
-    original, run_chunks = _fused._spread, _fused._run_chunks
-
-    def spy(loop, flat, strides, out):
-        if loop.chunks is not None:
-            return original(loop, flat, strides, out)
-
-        class Counted:  # numba's own function: no chunked form
-            chunks = None
-
-            def __call__(self, *args):
-                calls.append(args[-1].shape[0])
-                return loop(*args)
-
-        return original(Counted(), flat, strides, out)
-
-    def counting(fn, pointers, n, threads):
-        chunked.append((n, threads))
-        return run_chunks(fn, pointers, n, threads)
-
-    monkeypatch.setattr(_lift, "SPAN_MIN", 1000)
-    monkeypatch.setattr(_fused, "_threads", lambda: 3)
-    monkeypatch.setattr(_fused, "_spread", spy)
-    monkeypatch.setattr(_fused, "_run_chunks", counting)
-    monkeypatch.setattr(_lift, "_pool", [])
-    spans, finite = _fused.run(quat.mul, (q, q[:1]), {})
-    assert finite
-    np.testing.assert_array_equal(spans, one)
-    if _fused._programs[next(iter(_fused._programs))][0].native:
-        assert chunked == [(30_001, 3)] and not calls
-    assert len(_lift._pool) == 1 and _lift._pool[0]._max_workers >= 2
-    zero = q.copy()
-    zero[-1] = 0.0  # 0/0 in the last chunk only: reported, with no pass over the result
-    out, finite = _fused.run(quat.normalize, (zero,), {})
-    assert not finite and np.isnan(out[-1]).all() and np.isfinite(out[:-1]).all()
-
-    monkeypatch.setattr(_fused.Loop, "chunks", property(lambda self: None), raising=False)
-    chunked.clear()
-    spans, finite = _fused.run(quat.mul, (q, q[:1]), {})
-    assert finite and not chunked and sorted(calls) == [10_000, 10_000, 10_001]
-    np.testing.assert_array_equal(spans, one)
-
-
-def test_threads_claim_every_chunk_once():
-    """_run_chunks: the threads share one counter; each element is claimed by exactly one of them, and a
-    worker that starts after the others ran out of chunks is cancelled or claims nothing."""
-    import ctypes
-    import threading
-
-    from xyzw.backend import fused as _fused
-
-    claimed, lock = [], threading.Lock()
-
-    def fake(*args):  # the C function's protocol (xyzw.backend.native.chunks_source), in Python
-        *_pointers, n, counter, chunk = args
-        value = ctypes.c_int64.from_address(counter)
-        bad = 0
-        while True:
-            with lock:
-                lo = value.value
-                value.value = lo + chunk
-            if lo >= n:
-                return bad
-            claimed.append((lo, min(n, lo + chunk), threading.get_ident()))
-            bad |= lo <= 777 < lo + chunk
-
-    for n, threads in ((100_003, 2), (64, 3), (250_000, 4)):
-        claimed.clear()
-        assert _fused._run_chunks(fake, [0, 0], n, threads) is (n > 777)  # the claimer's "bad" reaches the caller
-        covered = np.zeros(n, dtype=int)
-        for lo, hi, _ in claimed:
-            covered[lo:hi] += 1
-        assert (covered == 1).all()
-
-
-_FORK_SCRIPT = """
-import os, sys
-import numpy as np
-import xyzw as xw
-v = np.random.default_rng(3).standard_normal((120_000, 3))
-r = xw.Rotation.random(120_000, rng=4)
-want = r.apply(v)  # the parent's pool of span threads exists from here on
-pid = os.fork()
-if pid == 0:
-    os._exit(0 if np.array_equal(r.apply(v), want) else 3)
-_, status = os.waitpid(pid, 0)
-sys.exit(os.waitstatus_to_exitcode(status))
-"""
-
-
-def test_a_forked_child_runs_large_batches_on_its_own_threads():
-    """The parent's pool of span threads does not exist in a forked child: the child makes its own (no hang)."""
-    pytest.importorskip("numba")
-    import subprocess
-    import sys
-
-    try:
-        done = subprocess.run([sys.executable, "-c", _FORK_SCRIPT], timeout=60, capture_output=True, text=True)
-    except subprocess.TimeoutExpired:
-        pytest.fail("the forked child hung on the fused loops' thread pool")
-    assert done.returncode == 0, done.stderr
-
-
-def test_fused_path_without_the_vector_math_source(monkeypatch):
-    """If the vector math's source cannot be read, only kernels that call atan2 or hypot fall back."""
-    pytest.importorskip("numba")
-    import inspect
-
-    from xyzw.backend import fused as _fused
-
-    def unreadable(obj):
-        raise OSError("no source")
-
-    monkeypatch.setattr(inspect, "getsource", unreadable)
-    monkeypatch.setattr(_fused, "_vector_src", [])
-    monkeypatch.setattr(_fused, "_programs", {})
-    monkeypatch.setattr(_fused, "_unfusable", set())
-    q = np.random.default_rng(14).standard_normal((30_000, 4))
-    q /= np.linalg.norm(q, axis=-1, keepdims=True)
-    assert _fused.run(quat.mul, (q, q), {}) is not None
-    assert _fused.run(_euler_zyx, (q,), {}) is None  # the component path computes it instead
+def test_public_operations_agree_with_and_without_the_extension():
+    """The compiled loops and the NumPy path: the same bits where no libm function is called."""
+    r = xw.Rotation.random(30_000, rng=3)
+    v = np.random.default_rng(4).standard_normal((30_000, 3))
+    T = xw.Transform.from_translation(v) @ xw.Transform.from_rotation(r)
+    results = []
+    for enabled in (True, False):
+        xw.set_fused(enabled)
+        try:
+            results.append([
+                r.apply(v), (r @ r).wxyz, r.as_matrix(), (T @ T).matrix, T.inverse().matrix, T.apply_points(v),
+                r.as_euler("ZYX", frame="intrinsic").angles, xw.Rotation.from_matrix(r.as_matrix()).wxyz,
+                r.slerp(r.inverse(), 0.3).wxyz, xw.linalg.inverse(T.matrix),
+            ])  # fmt: skip
+        finally:
+            xw.set_fused(True)
+    for i, (a, b) in enumerate(zip(*results, strict=True)):
+        if i < 6:  # no libm function in these kernels
+            np.testing.assert_array_equal(a, b)
+        else:
+            np.testing.assert_allclose(a, b, rtol=1e-13, atol=1e-13)

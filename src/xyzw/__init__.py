@@ -17,7 +17,7 @@ from types import ModuleType
 from typing import Any
 
 from xyzw.arrays import basis, linalg, vec
-from xyzw.backend.fused import set_fused
+from xyzw.backend.dispatch import set_fused
 from xyzw.errors import (
     DegenerateInputError,
     FrameMismatchError,

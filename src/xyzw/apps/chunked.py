@@ -1,7 +1,7 @@
 """Point clouds beyond memory, and beyond one machine, with Dask (the ``xyzw[dask]`` extra).
 
 Any xyzw operation on a ``dask.array`` is lazy and runs once per chunk, on
-NumPy blocks, through the fused loop (see :mod:`xyzw._dask`)::
+NumPy blocks, through the compiled loop (see :mod:`xyzw.backend.dask_blocks`)::
 
     import dask.array as da, xyzw as xw
     pts = da.random.default_rng(0).standard_normal((10**8, 3), chunks=(5_000_000, 3))
@@ -97,7 +97,7 @@ def write_npy(array: Any, path: str | os.PathLike[str]) -> None:
 @contextlib.contextmanager
 def client(scheduler: str | None) -> Iterator[Any]:
     """A ``dask.distributed`` client for ``scheduler`` (an address such as ``tcp://host:8786``), or
-    ``None``: Dask's local threaded scheduler (the fused loops release the GIL)."""
+    ``None``: Dask's local threaded scheduler (the compiled loops release the GIL)."""
     if scheduler is None:
         yield None
         return

@@ -134,7 +134,7 @@ def inverse(m: Any, *, name: str = "m") -> Any:
 
 def _inverse_of_one_matrix(m: Any) -> Any:
     """The inverse of one finite, invertible float64 ``(n, n)`` matrix (n = 2, 3, 4), from its entries as
-    Python floats through the kernel traced into one function (compiled once it has run often); None for
+    Python floats through the kernel traced into one function (the extension's, where it is built); None for
     anything else, which the batch path checks and refuses with its messages."""
     if type(m) is np.ndarray and m.dtype is _F64 and m.ndim == 2 and m.shape[0] == m.shape[1]:
         n = m.shape[0]
@@ -255,8 +255,8 @@ def rotation_measures(a: Any) -> tuple[Any, Any]:
     """(det A, max |AᵀA − I|) per matrix: how far each is from a proper rotation.
 
     NumPy input gives host NumPy arrays (float64); other arrays stay in their
-    namespace. 3x3 matrices go through the ``rotation_check`` kernel (fused for
-    large batches); huge entries measure as an infinite error, never NaN.
+    namespace. 3x3 matrices go through the ``rotation_check`` kernel (compiled for
+    NumPy batches); huge entries measure as an infinite error, never NaN.
     """
     n = a.shape[-1]
     if not isinstance(a, np.ndarray):

@@ -108,7 +108,7 @@ def sum_is_finite(a: Any) -> bool:
     if a.size <= 16:  # a single value: on Python floats, cheaper than a NumPy reduction
         return math.isfinite(sum(a.ravel().tolist()))
     # not BLAS's dot of the array with itself, though it is two to three times faster: its threads then
-    # spin for a while on the other cores, and the fused loop's spans that follow ran up to 1.7x slower
+    # spin for a while on the other cores, and the compiled loop's threads that follow ran up to 1.7x slower
     with np.errstate(all="ignore"):
         return bool(np.isfinite(np.add.reduce(a, axis=None)))
 
@@ -158,7 +158,7 @@ def is_lazy(a: Any) -> bool:
 
 
 def is_dask(a: Any) -> bool:
-    """True for a Dask array (which xyzw runs chunk by chunk, see :mod:`xyzw._dask`)."""
+    """True for a Dask array (which xyzw runs chunk by chunk, see :mod:`xyzw.backend.dask_blocks`)."""
     return type(a).__module__.startswith("dask")
 
 

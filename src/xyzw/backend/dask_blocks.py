@@ -1,10 +1,10 @@
-"""Dask arrays: a kernel runs once per chunk, on NumPy blocks, through the fused loop.
+"""Dask arrays: a kernel runs once per chunk, on NumPy blocks, through the compiled loop.
 
-``call`` (in :mod:`xyzw._value`) hands any operation with a Dask input here.
+``call`` (in :mod:`xyzw.backend.dispatch`) hands any operation with a Dask input here.
 The batch axes are chunked as the user chose; the component axes (3, 4 or
 4x4) become one chunk each, so every block holds whole values. Each block is
-a NumPy batch, so large blocks run through the compiled loop of
-:mod:`xyzw._fused` on the worker. Nothing is computed until the user asks:
+a NumPy batch, so each block runs through the compiled extension's loop
+(:mod:`xyzw.backend.extension`) on the worker. Nothing is computed until the user asks:
 the result is a Dask array of the broadcast batch shape.
 """
 

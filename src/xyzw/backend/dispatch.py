@@ -3,8 +3,6 @@ loops, else blocks of component arrays), array-API namespaces and Dask blocks.""
 
 from __future__ import annotations
 
-import contextlib
-import os
 import struct
 import threading
 from typing import Any
@@ -14,7 +12,7 @@ import numpy as np
 from xyzw.backend import checks as _checks
 from xyzw.backend import extension as _extension
 from xyzw.backend import lift as _lift
-from xyzw.backend.fused import _state as _fused_state
+from xyzw.backend.trace import python_function
 from xyzw.backend.values import (
     _F64,
     _NDARRAY,
@@ -23,6 +21,13 @@ from xyzw.backend.values import (
     wider,
 )
 
+_use = {"extension": True}
+
+
+def set_fused(enabled: bool) -> None:
+    """Use (or stop using) the compiled extension's loops for NumPy batches; the numbers do not depend on it."""
+    _use["extension"] = bool(enabled)
+
 
 def _is_array(p: Any) -> bool:
     return isinstance(p, (_NDARRAY, np.generic)) or hasattr(p, "shape")
@@ -30,8 +35,7 @@ def _is_array(p: Any) -> bool:
 
 def apply_traced(t: Any, *values: Any, **kw: Any) -> Any:
     """:func:`apply` of the kernel of ``t`` (a :class:`Traced`) on one or two values; single values go
-    through ``t.f``, which counts its calls, so that the kernel and the methods that run it are compiled
-    once they run often."""
+    through ``t.f``, the kernel as one function of their floats."""
     if len(values) == 1:
         c = values[0]._c
         if c is not None:
@@ -93,10 +97,11 @@ def call(kernel: Any, *arrays: Any, out: str = "vec", trailing: tuple[int, ...] 
 
     ``out`` is ``"vec"`` (a tuple of components -> ``(..., k)``), ``"scalar"``
     (one component -> batch shape) or ``"bool"``; ``matrix[i]`` marks inputs
-    given as ``(..., n, n)``. One float64 value runs on Python floats;
-    large NumPy batches run as one fused loop (:mod:`xyzw._fused`) when numba
-    is installed, else a cache-sized block at a time
-    (:func:`xyzw._lift.run_blocked`); the numbers are the same on every path.
+    given as ``(..., n, n)``. One float64 value runs on Python floats; a NumPy
+    batch runs as the compiled extension's loop of the kernel's signature
+    (:mod:`xyzw.backend.extension`) where there is one, else a large batch a
+    cache-sized block at a time (:func:`xyzw.backend.lift.run_blocked`) and a
+    small one on component arrays; the numbers are the same on every path.
     ``traced=True`` runs a single value through the kernel traced into one
     plain-Python function: worth it for long kernels (the 4x4 inverse), not
     for short ones, where looking it up costs more than it saves.
@@ -134,7 +139,7 @@ def call(kernel: Any, *arrays: Any, out: str = "vec", trailing: tuple[int, ...] 
     for a in arrays:
         if type(a) is np.ndarray and a.size > largest:
             largest = a.size
-    if largest and out != "bool" and _extension.available():
+    if largest and out != "bool" and _use["extension"] and _extension.available():
         flat = _lift.flatten(arrays, params, matrix)
         if flat is not None and flat.n:
             done = _extension.run(kernel, flat, _lift.span_threads(flat.n, _lift.cores()))
@@ -142,13 +147,6 @@ def call(kernel: Any, *arrays: Any, out: str = "vec", trailing: tuple[int, ...] 
                 res, _finite.known, _, single = done
                 res = res.reshape(flat.shape) if single else res.reshape(*flat.shape, res.shape[-1])
                 return readonly(_shaped(res.astype(like.dtype, copy=False), trailing))
-    if largest >= _fused_state["min"] and out != "bool" and _fused_state["enabled"]:
-        from xyzw.backend import fused as _fused
-
-        ran = _fused.run(kernel, arrays, params, matrix)
-        if ran is not None:
-            _finite.known = ran[1]
-            return readonly(_shaped(ran[0].astype(like.dtype, copy=False), trailing))
     if largest >= 2 * _lift.BLOCK:
         flat = _lift.flatten(arrays, params, matrix)
         if flat is not None and flat.n >= 2 * _lift.BLOCK:
@@ -183,7 +181,7 @@ _finite = threading.local()
 def call_finite(kernel: Any, *arrays: Any, **kwargs: Any) -> tuple[Any, bool | None]:
     """:func:`call`, and whether all of its result is finite (None for an array that is not NumPy's).
 
-    A fused loop reports it as it goes; other NumPy results take one more pass.
+    A compiled loop reports it as it goes; other NumPy results take one more pass.
     """
     _finite.known = None
     res = call(kernel, *arrays, **kwargs)
@@ -197,7 +195,7 @@ def call_finite(kernel: Any, *arrays: Any, **kwargs: Any) -> tuple[Any, bool | N
 
 def call_checking(kernel: Any, *arrays: Any, unchecked: tuple[Any, str, int], **kwargs: Any) -> Any:
     """:func:`call` with one input, ``unchecked = (array, name, trailing axes)``, not yet checked for NaN and
-    inf: the result tells (a fused loop reports it as it goes), and only a non-finite result (or one that is
+    inf: the result tells (a compiled loop reports it as it goes), and only a non-finite result (or one that is
     not NumPy's) has the input checked, which raises naming the batch index."""
     with np.errstate(all="ignore"):  # inf reaching the kernel gives inf and NaN, refused below
         out, clean = call_finite(kernel, *arrays, **kwargs)
@@ -211,84 +209,29 @@ def _shaped(a: Any, trailing: tuple[int, ...] | None) -> Any:
     return a if trailing is None else a.reshape(*a.shape[:-1], *trailing)
 
 
-def _calls_before_compiling() -> int:
-    """``XYZW_COMPILED_SCALAR_AFTER``: calls of one traced function before it is compiled (64 by default)."""
-    text = os.environ.get("XYZW_COMPILED_SCALAR_AFTER", "64")
-    try:
-        n = int(text)
-    except ValueError:
-        n = 0
-    if n < 1:
-        raise ValueError(f"XYZW_COMPILED_SCALAR_AFTER must be a whole number of calls >= 1, got {text!r}")
-    return n
-
-
-# calls of one traced function before it is compiled (xyzw._compiled_scalar): a value used a few times
-# never waits for a compiler or looks for one
-COMPILE_AFTER = _calls_before_compiling()
-
-
 class Traced:
     """One kernel signature as a function of flat floats, ``f``: the inputs' components, then the parameters
     named ``dyn`` (see :func:`traced`).
 
-    The kernel is traced on the first call (:func:`xyzw._fused.scalar_function`) into one plain-Python
-    function, which :mod:`xyzw._compiled_scalar` replaces by the compiled one once that is ready; a kernel
-    that does not trace is called as it is. ``methods`` (:class:`xyzw._compiled_method.Method`, the
-    methods of single values that run this kernel, and :class:`xyzw._compiled_method.Maker`, the values it
-    makes) are compiled with it and put in place then too.
+    On the first call ``f`` becomes the extension's compiled function of the signature, where it was built
+    with the package; else the kernel traced into one plain-Python function
+    (:func:`xyzw.backend.trace.python_function`), or the kernel itself where it does not trace. The numbers
+    are the same (within an ulp where a libm function is called).
     """
 
-    __slots__ = ("f", "methods", "sig")
+    __slots__ = ("f", "sig")
 
     def __init__(self, kernel: Any, widths: tuple[int, ...], static: dict[str, Any], dyn: tuple[str, ...]) -> None:
         self.sig = (kernel, widths, static, dyn)
-        self.methods: list[Any] = []
         self.f: Any = self._first
 
-    def install(self, module: Any) -> None:
-        """Take the compiled module's function (and bind its methods)."""
-        self.f = module.f
-        if self.methods:
-            from xyzw.backend import compiled_method as _compiled_method
-
-            with contextlib.suppress(Exception):  # a type whose slots the C code cannot reach: its Python methods stay
-                _compiled_method.bind(self.methods, module)
-
-    def _glue(self) -> tuple[str, str]:
-        from xyzw.backend import compiled_method as _compiled_method
-
-        return _compiled_method.glue(self.methods, self.sig[1])
-
     def _first(self, *xs: Any) -> Any:
-        from xyzw.backend.fused import scalar_function
-
         kernel, widths, static, dyn = self.sig
-        compiled = _extension.scalar(_extension.kernel_name(kernel), widths, static, dyn)
-        if compiled is not None:  # built with the package
-            self.f = compiled
-            return compiled(*xs)
-        fn = scalar_function(kernel, widths + (1,) * len(dyn), (False,) * len(widths) + (True,) * len(dyn), static, dyn)
-        self.f = _untraced(*self.sig) if fn is None else self._counting(fn)
+        fn = _extension.scalar(_extension.kernel_name(kernel), widths, static, dyn)
+        if fn is None:
+            fn = python_function(kernel, widths + (1,) * len(dyn), (False,) * len(widths) + (True,) * len(dyn), static, dyn)
+        self.f = _untraced(*self.sig) if fn is None else fn
         return self.f(*xs)
-
-    def _counting(self, py: Any) -> Any:
-        """``py`` behind a count of its calls: at :data:`COMPILE_AFTER` it serves on its own, and
-        :func:`xyzw._compiled_scalar.promote` installs the compiled function (or starts building it). Until
-        then nothing is looked up or compiled: a value used a few times never pays for it."""
-        left = COMPILE_AFTER
-
-        def counting(*xs: Any) -> Any:
-            nonlocal left
-            left -= 1
-            if left == 0:
-                from xyzw.backend import compiled_scalar as _compiled_scalar
-
-                self.f = py
-                _compiled_scalar.promote(py, self.install, self._glue if self.methods else None)
-            return py(*xs)
-
-        return counting
 
 
 def _untraced(kernel: Any, widths: tuple[int, ...], static: dict[str, Any], dyn: tuple[str, ...]) -> Any:
@@ -305,22 +248,16 @@ def _untraced(kernel: Any, widths: tuple[int, ...], static: dict[str, Any], dyn:
 _traced: dict[Any, Traced] = {}
 
 
-def traced(
-    kernel: Any, widths: tuple[int, ...], static: dict[str, Any] | None = None, dyn: tuple[str, ...] = (), method: Any = None
-) -> Traced:
+def traced(kernel: Any, widths: tuple[int, ...], static: dict[str, Any] | None = None, dyn: tuple[str, ...] = ()) -> Traced:
     """``kernel`` (a module-level function) for single values: inputs of ``widths`` components, the
     parameters ``static`` fixed and those named ``dyn`` given as floats after the inputs' components, as one
     function of all those floats (:class:`Traced`): the same numbers, without the dispatch of each
-    operation, and compiled once it has been called often where a C compiler is at hand. One per
-    signature (which must be hashable); ``method`` (a :class:`xyzw._compiled_method.Method` that runs the
-    kernel) is compiled with it (:class:`Traced`)."""
+    operation. One per signature (which must be hashable)."""
     static = static or {}
     key = (kernel, widths, tuple(static.items()), dyn)
     t = _traced.get(key)
     if t is None:
         t = _traced.setdefault(key, Traced(kernel, widths, static, dyn))
-    if method is not None and method not in t.methods:
-        t.methods.append(method)
     return t
 
 

@@ -4,18 +4,17 @@ A batch of shape ``()`` held in a NumPy array becomes a tuple of Python
 floats, so kernels on single values run without NumPy overhead; larger
 batches become one array per component. ``join`` broadcasts components of
 different batch shapes (kernels may return constants such as ``0.0``).
-:func:`flatten` and :func:`run_blocked` run a large NumPy batch a
-cache-sized block at a time (and give the fused loops their flat inputs,
-which run over every core: :func:`span_threads`, :func:`workers`, :func:`spread`).
+:func:`flatten` gives a NumPy batch as flat inputs, which the compiled loops
+run over (on every core for large batches: :func:`span_threads`) and
+:func:`run_blocked` runs a cache-sized block at a time where there is no
+compiled loop.
 """
 
 from __future__ import annotations
 
-import contextvars
 import math
 import os
 import threading
-from collections.abc import Callable
 from typing import Any
 
 import numpy as np
@@ -110,7 +109,7 @@ def join_bool(c: Any, like: Any) -> Any:
 
 
 class Flat:
-    """A batch call flattened to one batch axis: what the fused loops and the blocked path iterate over.
+    """A batch call flattened to one batch axis: what the compiled loops and the blocked path iterate over.
 
     ``inputs[i]`` is ``(n, width)`` (stride 1) or ``(1, width)`` (stride 0, one
     value broadcast over the batch); array parameters (``dyn``) follow the
@@ -184,13 +183,9 @@ def flatten(arrays: tuple[Any, ...], params: dict[str, Any], matrix: tuple[bool,
 BLOCK = 8192
 
 
-# large batches over every core from this size on, in spans of at least half of it; only from the main thread,
+# large batches over every core from this size on, at least half of it per thread; only from the main thread,
 # so that Dask's and the user's own worker threads do not oversubscribe the cores
-SPAN_MIN = int(os.environ.get("XYZW_FUSED_PARALLEL_MIN", "50000"))
-_pool: list[Any] = []
-# a forked child inherits the pool but not its threads: it makes its own (no fork, no hook, on Windows)
-if hasattr(os, "register_at_fork"):
-    os.register_at_fork(after_in_child=_pool.clear)
+SPAN_MIN = 50_000
 
 
 def cores() -> int:
@@ -200,42 +195,11 @@ def cores() -> int:
 
 
 def span_threads(n: int, threads: int) -> int:
-    """The threads that share a batch of ``n`` (:func:`spread`): 1 below :data:`SPAN_MIN` elements or off the
-    main thread, else up to ``threads`` with at least half of :data:`SPAN_MIN` each."""
+    """The threads that share a batch of ``n`` in a compiled loop: 1 below :data:`SPAN_MIN` elements or off
+    the main thread, else up to ``threads`` with at least half of :data:`SPAN_MIN` each."""
     if n < SPAN_MIN or threading.current_thread() is not threading.main_thread():
         return 1
     return max(1, min(threads, n // max(1, SPAN_MIN // 2)))
-
-
-def workers(k: int) -> Any:
-    """The pool of worker threads, with at least ``k`` of them (made on first use, and anew after a fork)."""
-    if not _pool or _pool[0]._max_workers < k:
-        from concurrent.futures import ThreadPoolExecutor
-
-        if _pool:
-            _pool[0].shutdown(wait=False)
-        _pool[:] = [ThreadPoolExecutor(max_workers=max(k + 1, cores()) - 1, thread_name_prefix="xyzw-span")]
-    return _pool[0]
-
-
-def spread(n: int, span: Callable[[int, int], Any], threads: int) -> list[Any]:
-    """``span(lo, hi)`` over contiguous parts of ``range(n)``, one per thread, in order (the fused loops' spans).
-
-    Fewer than :data:`SPAN_MIN` elements, a call from a thread other than the
-    main one and ``threads < 2`` run in one part. The first part runs in this
-    thread, the others on a small pool, each in a copy of this thread's
-    context (NumPy's ``errstate`` with it). Only for work that releases the
-    GIL: the NumPy blocks of :func:`run_blocked` ran up to twice as slow spread
-    over two threads, each array operation being too short.
-    """
-    k = span_threads(n, threads)
-    if k < 2:
-        return [span(0, n)]
-    pool = workers(k - 1)
-    cuts = [n * c // k for c in range(k + 1)]
-    futures = [pool.submit(contextvars.copy_context().run, span, cuts[c], cuts[c + 1]) for c in range(1, k)]
-    first = span(cuts[0], cuts[1])
-    return [first, *(f.result() for f in futures)]
 
 
 def run_blocked(kernel: Any, flat: Flat, out: str, dtype: Any) -> Any:

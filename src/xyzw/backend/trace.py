@@ -9,6 +9,7 @@ source stays the only statement of each formula.
 
 from __future__ import annotations
 
+import math
 from types import SimpleNamespace
 from typing import Any, ClassVar
 
@@ -183,3 +184,37 @@ def trace(kernel: Any, widths: tuple[int, ...], scalars: tuple[bool, ...], param
 
 
 Tracer.xyzw_namespace = NAMESPACE
+
+
+_python_functions: dict[Any, Any] = {}
+
+
+def python_function(
+    kernel: Any, widths: tuple[int, ...], bare: tuple[bool, ...], static: dict[str, Any], dyn_names: tuple[str, ...]
+) -> Any:
+    """The kernel traced into one plain-Python function of floats (no dispatch per operation): the single
+    values' path where the extension is not built. None when the kernel cannot be traced."""
+    key = (kernel, widths, bare, tuple(sorted(static.items())), dyn_names)
+    fn = _python_functions.get(key, False)
+    if fn is not False:
+        return fn
+    n_pos = len(widths) - len(dyn_names)
+
+    def wrapped(*xs: Any) -> Any:
+        return kernel(*xs[:n_pos], **static, **dict(zip(dyn_names, xs[n_pos:], strict=True)))
+
+    try:
+        prog, names, out = trace(wrapped, widths, bare, {})
+        outs = out if isinstance(out, tuple) else (out,)
+        refs = [o.name if isinstance(o, Tracer) else literal(float(o)) for o in outs]
+        args = ", ".join(c for comps in names for c in comps)
+        body = "".join(f"    {line}\n" for line in prog.lines)
+        ret = f"({', '.join(refs)},)" if isinstance(out, tuple) else refs[0]
+        src = f"def f({args}):\n{body}    return {ret}\n"
+        ns: dict[str, Any] = {"math": math}
+        exec(compile(src, f"<xyzw kernel {getattr(kernel, '__name__', 'kernel')}>", "exec"), ns)
+        fn = ns["f"]
+    except Exception:  # not traceable (a boolean output, an unhashable parameter): the caller runs the kernel itself
+        fn = None
+    _python_functions[key] = fn
+    return fn

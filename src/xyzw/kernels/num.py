@@ -155,7 +155,7 @@ def _as_arrays(ns: Any, *xs: Any) -> list[Any]:
 def _differentiable(*xs: Any) -> Any:
     """The array-API namespace of ``xs`` when it may carry gradients (PyTorch, JAX, ...), else None.
 
-    Python floats, NumPy, the tracer of the fused loops and sympy have no
+    Python floats, NumPy, the tracer and sympy have no
     gradients: they skip the safe-branch rewrites below and run the plain formula.
     """
     ns = namespace(*xs)

@@ -206,7 +206,7 @@ class Camera(Frozen):
         return readonly(near_pts), readonly(call(_vec.normalize, mid - near_pts))
 
 
-# one camera: the kernels as functions of the floats of eye, target and up (compiled once they run often)
+# one camera: the kernels as functions of the floats of eye, target and up (the extension's, where it is built)
 _SIN_BETWEEN = traced(_cam.sin_between, (3, 3))
 _LOOK_AT_ONE = traced(_cam.look_at_rh, (3, 3, 3))
 _PLUS_ZERO = (0.0).__add__

@@ -17,9 +17,7 @@ import numpy as np
 from xyzw.arrays import format as _format
 from xyzw.arrays import linalg
 from xyzw.backend import checks as _checks
-from xyzw.backend import fused as _fused
 from xyzw.backend import lift as _lift
-from xyzw.backend.compiled_method import Method
 from xyzw.backend.dispatch import Traced, apply, apply_array, call, call_checking, call_finite, traced
 from xyzw.backend.pytree import pytree
 from xyzw.backend.values import Lazy, array_repr, finite_floats, packed, readonly, slot_setters, wider
@@ -34,7 +32,7 @@ if TYPE_CHECKING:
     from xyzw.types.quaternion import Quaternion
     from xyzw.types.transform import Transform
 
-# one rotation's matrix: the kernel as one function of the four floats (compiled once it has run often)
+# one rotation's matrix: the kernel as one function of the four floats (the extension's, where it is built)
 _TO_MATRIX = traced(_q.to_matrix, (4,))
 
 
@@ -122,7 +120,7 @@ _TO_QUAT: dict[tuple[tuple[int, int, int], str], Traced] = {}
 
 def one_triple(axes: tuple[int, int, int], frame: str) -> Traced:
     """The unit quaternion of one triple of floats, ``one_triple(axes, frame).f(a0, a1, a2)``: the kernel
-    traced into one function of them (compiled once it has run often)."""
+    traced into one function of them (the extension's, where it is built)."""
     t = _TO_QUAT.get((axes, frame))
     if t is None:
         t = _TO_QUAT[(axes, frame)] = traced(_q.from_euler_angles, (3,), {"axes": axes, "intrinsic": frame == "intrinsic"})
@@ -281,24 +279,11 @@ class Rotation(Lazy):
     @classmethod
     def from_euler(cls, angles: Any, seq: str, *, frame: str) -> Rotation:
         """From Euler angles; see :class:`xyzw.Euler` for ``seq`` and ``frame``."""
-        if type(angles) is _NDARRAY and angles.dtype is _F64 and angles.shape == (3,) and type(seq) is str and type(frame) is str:
-            # one triple of a convention seen before: its floats through the traced kernel into a new value
-            # (compiled: checked and built in C)
-            make = _EULER_ONE.get((seq, frame))
-            if make is not None and cls is Rotation:
-                obj = make.fn(*angles.tolist())
-                if obj is not None:
-                    return obj  # type: ignore[no-any-return]
-        from xyzw.backend import compiled_method as _compiled_method
-
         axes = parse_seq(seq)[1]
         f = parse_frame(frame)
-        one = one_triple(axes, f)
-        if type(seq) is str and type(frame) is str:
-            _EULER_ONE[(seq, frame)] = _compiled_method.maker(one, Rotation, ("to", "frm"))
         c = finite_floats(angles, 3)
-        if c is not None:
-            return cls._trusted(one.f(*c))
+        if c is not None:  # one triple: its floats through the kernel, no array made
+            return cls._trusted(one_triple(axes, f).f(*c))
         a = _checks.float_array(angles, "angles", (3,))
         return cls._trusted(call(_q.from_euler_angles, a, axes=axes, intrinsic=f == "intrinsic"))
 
@@ -445,18 +430,13 @@ class Rotation(Lazy):
 
     def _rotate(self, v: Any, unchecked: str | None = None) -> Any:
         """The rotated vectors; ``unchecked``: the name of ``v``, not yet checked for NaN and inf, which the
-        result is (:func:`~xyzw._value.call_checking`)."""
+        result is (:func:`~xyzw.backend.dispatch.call_checking`)."""
         if self.wxyz.ndim > 1 or v.ndim > 1:
             _checks.broadcast_batch(rotation=self.shape, vectors=tuple(v.shape[:-1]))
         check = None if unchecked is None else (v, unchecked, 1)
         if not self.shape and isinstance(v, np.ndarray) and v.ndim > 1:
-            m = np.asarray(self.as_matrix())
-            if not _fused.applies(v.size):
-                # NumPy hands v Rᵀ to BLAS, on every core: ten times the component kernel's speed
-                if check is not None:
-                    _checks.check_finite(*check)
-                return readonly(np.matmul(v, m.T.astype(np.result_type(m, v), copy=False)))
             # one rotation, many vectors: its matrix once, then a matrix-vector product per vector
+            m = np.asarray(self.as_matrix())
             kernel: Any = _mat.matvec3
             args, matrix = (m, v), (True, False)
         else:
@@ -564,7 +544,6 @@ class Rotation(Lazy):
 _new = object.__new__
 _NDARRAY = np.ndarray
 _F64 = np.dtype(np.float64)
-_EULER_ONE: dict[tuple[str, str], Any] = {}  # (seq as given, frame) -> the Maker of one triple (xyzw._compiled_method)
 _set_to, _set_frm, _set_floats = slot_setters(Rotation, "to", "frm", "_c")
 
 
@@ -642,19 +621,14 @@ def _from_foreign_matrix(a: Any, orthonormalize: bool, atol: float | None) -> An
     return q if hb is not None else _checks.poison(q, bad, 1)
 
 
-# the product of two single rotations, compiled once it has run often, and with it R @ S as a C method
-# (xyzw._compiled_method)
-_COMPOSE_ONE = traced(_q.compose_renormalized, (4, 4), method=Method(Rotation, "__matmul__", Rotation, Rotation, frames="chain"))
+# single values: the kernels as functions of their floats (the extension's, where it is built)
+_COMPOSE_ONE = traced(_q.compose_renormalized, (4, 4))
 # one quaternion normalised (to 4 eps, as _normalized's float64 tolerance) and one rotation vector's rotation
 _EPS4 = 4 * _checks.eps(np.dtype(np.float64))
 _NORMALIZE_ONE = traced(_q.normalize_rotation, (4,), dyn=("tol",))
 _FROM_ROTVEC_ONE = traced(_q.from_rotvec, (3,))
 _SLERP_ONE = traced(_q.slerp, (4, 4), dyn=("t",))
-# one rotation applied to one vector or point, and R @ v as a C method for untagged operands
 _ROTATE_ONE = traced(_q.rotate, (4, 3))
-for _cls in (Vector, Point):
-    traced(_q.rotate, (4, 3), method=Method(Rotation, "__matmul__", _cls, _cls, frames="untagged"))
-del _cls
 
 
 def _t(t: Any) -> Any:

@@ -25,7 +25,6 @@ from xyzw.arrays import format as _format
 from xyzw.arrays import linalg
 from xyzw.backend import checks as _checks
 from xyzw.backend import lift as _lift
-from xyzw.backend.compiled_method import Method
 from xyzw.backend.dispatch import apply, apply_traced, call, call_checking, traced
 from xyzw.backend.pytree import pytree
 from xyzw.backend.values import Lazy, array_repr, finite_floats, readonly, slot_setters, wider
@@ -133,15 +132,6 @@ def compose_kind(ka: TransformKind, kb: TransformKind, a: Any, b: Any) -> Transf
     if fixed:
         _COMPOSED[key] = kind
     return kind
-
-
-def fixed_kind(ka: TransformKind, kb: TransformKind) -> TransformKind | None:
-    """The kind of a product of transforms of kinds ``ka`` and ``kb`` where the kinds alone decide it, else
-    None (a scale's matrix decides: :func:`compose_kind`)."""
-    la, lb = _PARTS[ka][0], _PARTS[kb][0]
-    if (la == _DIAG and lb not in (_I, _DIAG)) or (lb == _DIAG and la not in (_I, _DIAG)):
-        return None
-    return compose_kind(ka, kb, None, None)
 
 
 class Decomposition(NamedTuple):
@@ -479,7 +469,7 @@ class Transform(Lazy):
 
     def _apply(self, kernel: Any, a: Any, unchecked: str | None = None) -> Any:
         """``kernel`` on the matrices and ``a``; ``unchecked``: the name of ``a``, not yet checked for NaN and
-        inf, which the result is (:func:`~xyzw._value.call_checking`)."""
+        inf, which the result is (:func:`~xyzw.backend.dispatch.call_checking`)."""
         if self.matrix.ndim > 2 and a.ndim > 1:
             _checks.broadcast_batch(transform=self.shape, points=tuple(a.shape[:-1]))
         if unchecked is None:
@@ -596,20 +586,13 @@ class Transform(Lazy):
 
 _new = object.__new__
 _set_kind, _set_to, _set_frm, _set_floats = slot_setters(Transform, "kind", "to", "frm", "_c")
-# the product of two single transforms: the kernel as one function of their 32 floats, compiled once it has run
-# often, and with it A @ B as one C method (xyzw._compiled_method)
-_COMPOSE = traced(_aff.compose, (16, 16), method=Method(Transform, "__matmul__", Transform, Transform, frames="chain", kind_of=fixed_kind))
-# and the other single-value operations that run often, with their C methods for the plainest operands
-_APPLY_TO = {
-    kernel: traced(kernel, (16, 3), method=Method(Transform, "__matmul__", cls, cls, frames="untagged"))
-    for kernel, cls in ((_aff.apply_point, Point), (_aff.apply_vector, Vector))
-}
+# single values: the kernels as functions of their floats (the extension's, where it is built)
+_COMPOSE = traced(_aff.compose, (16, 16))
+_APPLY_TO = {kernel: traced(kernel, (16, 3)) for kernel in (_aff.apply_point, _aff.apply_vector)}
 _TRANSLATION_ONE = traced(_aff.translation, (3,))
 _KIND_MEASURES = traced(_aff.kind_measures, (9,))
-_APPLY_HOMOGENEOUS = traced(_aff.apply_homogeneous, (16, 4), method=Method(Transform, "__matmul__", Homogeneous, Homogeneous))
-_INVERSE_ORTHOGONAL = traced(
-    _aff.inverse_orthogonal, (16,), method=Method(Transform, "inverse", Transform, frames="swap", kinds=(K.ROTATION, K.RIGID, K.ORTHOGONAL))
-)
+_APPLY_HOMOGENEOUS = traced(_aff.apply_homogeneous, (16, 4))
+_INVERSE_ORTHOGONAL = traced(_aff.inverse_orthogonal, (16,))
 
 
 def _reshape(a: Any, shape: tuple[int, ...]) -> Any:
@@ -649,7 +632,7 @@ def _kind_of_one(c: tuple[float, ...]) -> TransformKind | None:
     The eigenvalues of LᵀL are the squared singular values and differ from its diagonal by at most its
     deviation from diagonal, so a Gram matrix within tol/2 of the identity (of its mean diagonal) is
     unit (uniform) with room to spare, and one with an entry 3·tol away (12·tol times the mean) is not;
-    in between, None. The measures are :func:`xyzw._kernels.affine.kind_measures`.
+    in between, None. The measures are :func:`xyzw.kernels.affine.kind_measures`.
     """
     lin = (c[0], c[1], c[2], c[4], c[5], c[6], c[8], c[9], c[10])
     tmax = max(abs(c[3]), abs(c[7]), abs(c[11]))

@@ -26,7 +26,6 @@ from xyzw.arrays import format as _format
 from xyzw.arrays.vec import require_nonzero
 from xyzw.arrays.vec import t_param as _t_vec
 from xyzw.backend import checks as _checks
-from xyzw.backend.compiled_method import Method
 from xyzw.backend.dispatch import apply, apply_traced, call, traced
 from xyzw.backend.pytree import pytree
 from xyzw.backend.values import Lazy, array_repr, finite_floats, join_frames, readonly, single_components, slot_setters
@@ -400,15 +399,9 @@ def single3(x: Any) -> tuple[float, float, float] | None:
     return cast("tuple[float, float, float] | None", c)
 
 
-# single values: the kernels as functions of their floats, compiled once they run often, and with them the
-# operators as C methods (xyzw._compiled_method) for the plainest operands: exact types, frames that agree
+# single values: the kernels as functions of their floats (the extension's, where it is built)
 _ADD = traced(_vec.add, (3, 3))
 _SUB = traced(_vec.sub, (3, 3))
-for _cls, _other, _result in ((Vector, Vector, Vector), (Vector, Point, Point), (Point, Vector, Point)):
-    traced(_vec.add, (3, 3), method=Method(_cls, "__add__", _result, _other, frames="join"))
-for _cls, _other, _result in ((Vector, Vector, Vector), (Point, Point, Vector), (Point, Vector, Point)):
-    traced(_vec.sub, (3, 3), method=Method(_cls, "__sub__", _result, _other, frames="join"))
-del _cls, _other, _result
-_NEG = traced(_vec.neg, (3,), method=Method(Vector, "__neg__", Vector, frames="keep"))
-_CROSS = traced(_vec.cross, (3, 3), method=Method(Vector, "cross", Vector, Vector, frames="join"))
-_NORMALIZE = traced(_vec.normalize, (3,), method=Method(Vector, "normalized", Vector, frames="keep", nonzero=True))
+_NEG = traced(_vec.neg, (3,))
+_CROSS = traced(_vec.cross, (3, 3))
+_NORMALIZE = traced(_vec.normalize, (3,))

@@ -82,6 +82,7 @@ KERNELS = {
     "quat.renormalize": (quat.renormalize, [("q",)]),
     "quat.rotate": (quat.rotate, [("q",), (3,)]),
     "quat.sandwich": (quat.sandwich, [(4,), (3,)]),
+    "quat.sandwich_quaternion": (quat.sandwich_quaternion, [(4,), (4,)]),
     "quat.to_matrix": (quat.to_matrix, [("q",)]),
     "quat.from_matrix": (quat.from_matrix, [("rot",)]),
     "quat.from_matrix_checked": (lambda m: quat.from_matrix_checked(m, 1e-14), [("rot",)]),

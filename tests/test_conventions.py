@@ -216,3 +216,22 @@ def test_euler_presets_and_gimbal_rule():
     locked = xw.Euler.heading_pitch_bank(0.3, np.pi / 2, 0.4).to_rotation()
     e = xw.Euler.from_rotation(locked, "YXZ", frame="intrinsic")
     assert e.angles[2] == 0.0 and e.to_rotation().allclose(locked)
+
+
+def test_sandwich_is_q_p_q_inverse_and_keeps_the_scalar_part():
+    rng = np.random.default_rng(27)
+    q, p = xw.Quaternion.from_wxyz(rng.standard_normal(4)), xw.Quaternion.from_wxyz(rng.standard_normal(4))
+    np.testing.assert_allclose(q.sandwich(p).wxyz, (q * p * q.inverse()).wxyz, rtol=0, atol=1e-14)
+    assert q.sandwich(p).w == p.w
+    v = rng.standard_normal(3)
+    np.testing.assert_array_equal(q.sandwich(xw.Quaternion.pure(v)).vector, q.sandwich(v))
+
+
+def test_a_rigid_transforms_rotation_is_its_linear_part():
+    R = xw.Rotation.from_quat_wxyz([0.9, 0.1, -0.3, 0.2])
+    T = (xw.Transform.from_translation([1.0, 2.0, 3.0]) @ R.as_transform()).with_frames("world", "car")
+    assert T.rotation.to == "world" and T.rotation.frm == "car"
+    np.testing.assert_array_equal(T.rotation.wxyz, xw.Rotation.from_matrix(T.linear).wxyz)
+    np.testing.assert_allclose((xw.Transform.from_translation(T.translation) @ T.rotation.as_transform()).matrix, T.matrix, atol=1e-15)
+    with pytest.raises(xw.NotARotationError, match="decompose"):
+        _ = (T @ xw.Transform.from_scaling(2.0)).rotation

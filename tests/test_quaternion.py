@@ -3,6 +3,8 @@ import pytest
 
 import xyzw as xw
 
+from .conftest import tol
+
 Q = xw.Quaternion
 
 
@@ -72,3 +74,43 @@ def test_zero_raises():
         Q(0, 0, 0, 0).inverse()
     with pytest.raises(xw.DegenerateInputError):
         Q(0, 0, 0, 0).normalized()
+
+
+@pytest.mark.parametrize("use_extension", [True, False])
+def test_sandwich_of_quaternions_on_batches(dtype, use_extension):
+    """q p q⁻¹ for quaternions: the full product for any p and any non-zero q, batched, in the input dtype;
+    a pure p gives a pure result whose vector part is p.vector rotated by q."""
+    rng = np.random.default_rng(7)
+    q = Q.from_wxyz((rng.standard_normal((6, 4)) * 3).astype(dtype))
+    p = Q.from_wxyz(rng.standard_normal((6, 4)).astype(dtype))
+    v = rng.standard_normal((6, 3)).astype(dtype)
+    xw.set_fused(use_extension)
+    try:
+        full = q.sandwich(p)
+        pure = q.sandwich(Q.pure(v))
+        one = Q.from_wxyz(q.wxyz[2]).sandwich(p)  # one q, many p
+    finally:
+        xw.set_fused(True)
+    assert full.wxyz.dtype == dtype and full.wxyz.shape == (6, 4) and one.wxyz.shape == (6, 4)
+    want = (q * p * q.inverse()).wxyz.astype(np.float64)
+    np.testing.assert_allclose(full.wxyz, want, rtol=0, atol=tol(dtype, 1e-13, 1e-5))
+    assert np.all(pure.w == 0)
+    R = xw.Rotation.from_quat_wxyz(q.wxyz)
+    np.testing.assert_allclose(pure.vector, R.apply(v), rtol=0, atol=tol(dtype, 1e-15 * 8, 1e-5))
+    np.testing.assert_allclose(one.wxyz[3], Q.from_wxyz(q.wxyz[2]).sandwich(Q.from_wxyz(p.wxyz[3])).wxyz, rtol=0, atol=tol(dtype))
+
+
+def test_sandwich_of_a_unit_quaternion_rotates_to_1e_15():
+    rng = np.random.default_rng(8)
+    r = xw.Rotation.random(1000, rng=rng)
+    v = rng.standard_normal((1000, 3))
+    got = r.as_quaternion().sandwich(Q.pure(v))
+    assert np.max(np.abs(got.vector - r.apply(v))) <= 1e-15 * np.max(np.abs(v)) * 8
+    assert np.all(got.w == 0)
+
+
+def test_sandwich_with_a_zero_quaternion_or_mismatched_batches_raises():
+    with pytest.raises(xw.DegenerateInputError, match="zero"):
+        Q(0, 0, 0, 0).sandwich(Q.pure([1.0, 0, 0]))
+    with pytest.raises(xw.ShapeError):
+        Q.from_wxyz(np.ones((3, 4))).sandwich(Q.from_wxyz(np.ones((2, 4))))

@@ -243,3 +243,47 @@ def test_applying_to_a_large_batch_checks_it_through_the_result(fused, method):
                 getattr(T, method)(q)
     finally:
         xw.set_fused(True)
+
+
+@pytest.mark.parametrize("use_extension", [True, False])
+def test_a_rigid_transforms_rotation_on_batches(dtype, use_extension):
+    """T.rotation of rigid, rotation, translation and identity transforms: Rotation.from_matrix(T.linear)'s
+    numbers, element-wise on batches, in the input dtype."""
+    rng = np.random.default_rng(27)
+    R = xw.Rotation.random(40, rng=rng, dtype=dtype)
+    T = xw.Transform.from_translation(rng.standard_normal((40, 3)).astype(dtype)) @ R.as_transform()
+    xw.set_fused(use_extension)
+    try:
+        cases = [T, R.as_transform(), xw.Transform.from_translation(np.ones((3, 3), dtype=dtype)), xw.Transform.identity((2,))]
+        for X in cases:
+            got = X.rotation
+            assert got.shape == X.shape and got.wxyz.dtype == X.matrix.dtype
+            np.testing.assert_array_equal(got.wxyz, xw.Rotation.from_matrix(X.linear).wxyz)
+        assert T.rotation.allclose(R, atol=tol(dtype, 1e-12, 1e-5))
+    finally:
+        xw.set_fused(True)
+
+
+@pytest.mark.parametrize(
+    "make",
+    [
+        lambda: xw.Transform.from_scaling([1.0, 2.0, 3.0]),
+        lambda: xw.Transform.from_scaling(2.0),
+        lambda: xw.Transform.from_shear(xy=0.5),
+        lambda: xw.Transform.from_scaling([-1.0, 1.0, 1.0]),  # a reflection
+        lambda: xw.Transform.from_matrix([[1.0, 2, 3, 4], [0, 1, 5, 6], [0, 0, 1, 7], [0, 0, 0, 1]]),
+    ],
+    ids=["scale", "uniform-scale", "shear", "reflection", "affine"],
+)
+def test_a_transform_that_is_not_rigid_has_no_rotation(make):
+    with pytest.raises(xw.NotARotationError, match=r"batch index \[\(\)\].*decompose\(\)"):
+        _ = make().rotation
+
+
+def test_the_error_names_the_batch_indices_at_fault():
+    m = np.tile(np.eye(4), (5, 1, 1))
+    m[[1, 3], 0, 0] = 2.0
+    T = xw.Transform.from_matrix(m)
+    with pytest.raises(xw.NotARotationError, match=r"batch index \[1, 3\]"):
+        _ = T.rotation
+    np.testing.assert_array_equal(xw.Transform.from_matrix(m[[0, 2, 4]]).rotation.wxyz, np.tile([1.0, 0, 0, 0], (3, 1)))

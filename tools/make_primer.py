@@ -112,6 +112,19 @@ SECTIONS: list[tuple[str, str, list[str]]] = [
             "all(sp.simplify((rotated[i] - (q.to_matrix() @ p)[i]).subs(unit)) == 0 for i in range(3))",
         ],
     ),
+    (
+        "The course's spelling: p' = q p q⁻¹ with p = [0, v] a pure quaternion",
+        "The same product on numbers, with the course's own pure quaternion: a quarter turn about z takes "
+        "[0, (1, 0, 0)] to [0, (0, 1, 0)], and the scalar part stays 0 exactly.",
+        [
+            "import numpy as np, xyzw as xw",
+            "q = xw.Quaternion.from_scalar_vector(np.cos(np.pi / 4), [0.0, 0.0, np.sin(np.pi / 4)])",
+            "p = xw.Quaternion.pure([1.0, 0.0, 0.0])",
+            "(q * p * q.inverse()).wxyz.round(12) + 0.0",
+            "q.sandwich(p).wxyz.round(12) + 0.0",
+            "float(q.sandwich(p).w)",
+        ],
+    ),
 ]
 
 

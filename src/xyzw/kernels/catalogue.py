@@ -56,6 +56,7 @@ def entries() -> list[Entry]:
         *(_e(f"kernels.quat.{k}", 4, dyn=("tol",)) for k in ("normalize_rotation", "normalize_rotation_xyzw")),
         _e("kernels.quat.rotate", 4, 3),
         _e("kernels.quat.sandwich", 4, 3),
+        _e("kernels.quat.sandwich_quaternion", 4, 4),
         _e("kernels.quat.from_rotvec", 3),
         _e("kernels.quat.from_matrix", 9),
         _e("kernels.quat.from_matrix_checked", 9, dyn=("tol",)),

@@ -127,6 +127,13 @@ def sandwich(q: Q, p: V) -> V:
     return (r[1], r[2], r[3])
 
 
+def sandwich_quaternion(q: Q, p: Q) -> Q:
+    """q p q⁻¹ for any quaternion p and non-zero q: [p_w, q [0, p_v] q⁻¹]. Conjugation keeps the scalar
+    part (q p_w q⁻¹ = p_w), so a pure p gives an exactly pure result."""
+    v = sandwich(q, (p[1], p[2], p[3]))
+    return (p[0], v[0], v[1], v[2])
+
+
 def to_matrix(q: Q) -> tuple[Any, ...]:
     """The rotation matrix of q/‖q‖ for a q unit to 1e-7 (row-major 9-tuple): stored rotations.
 

@@ -189,8 +189,23 @@ class Quaternion(Frozen):
         return Quaternion._trusted(call(_q.log, self.wxyz))
 
     def sandwich(self, p: Any) -> Any:
-        """q p q⁻¹ for a Point, Vector or plain ``(..., 3)`` array: rotates p by q."""
+        """q p q⁻¹ (the course's rotation of a point), for any non-zero q.
+
+        ``p`` a :class:`Quaternion` gives the full product q p q⁻¹, a Quaternion
+        (a pure ``p = Quaternion.pure(v)`` gives a pure result, whose vector part is
+        ``v`` rotated by q); a Point, Vector or plain ``(..., 3)`` array ``v`` is
+        taken as ``[0, v]`` and gives the rotated ``v`` of the same type.
+
+        >>> import numpy as np, xyzw as xw
+        >>> q = xw.Rotation.about_z(np.pi / 2).as_quaternion()
+        >>> q.sandwich(xw.Quaternion.pure([1.0, 0.0, 0.0])).wxyz.round(12) + 0.0
+        array([0., 0., 1., 0.])
+        """
         self._nonzero("sandwich")
+        if isinstance(p, Quaternion):
+            if p.wxyz.ndim > 1 or self.wxyz.ndim > 1:
+                _checks.broadcast_batch(q=tuple(self.wxyz.shape[:-1]), p=tuple(p.wxyz.shape[:-1]))
+            return Quaternion._trusted(call(_q.sandwich_quaternion, self.wxyz, p.wxyz))
         if isinstance(p, (Vector, Point)):
             return type(p)._trusted(call(_q.sandwich, self.wxyz, p.array), p.frame)
         a = _checks.float_array(p, "p", (3,))

@@ -56,6 +56,8 @@ class TransformKind(enum.Enum):
 
 
 K = TransformKind
+# the kinds whose linear part is a rotation (T.rotation)
+_ROTATION_KINDS = frozenset({TransformKind.IDENTITY, TransformKind.TRANSLATION, TransformKind.ROTATION, TransformKind.RIGID})
 # the linear part's class and whether a translation may be present
 _I, _SO3, _DIAG, _SIM, _O3, _GL = "I", "SO3", "DIAG", "SIM", "O3", "GL"
 _PARTS = {
@@ -352,6 +354,35 @@ class Transform(Lazy):
     def translation(self) -> Any:
         """The translation t, ``(..., 3)``."""
         return self.matrix[..., :3, 3]
+
+    @property
+    def rotation(self) -> Rotation:
+        """The rotation R of a rigid transform [R t], tagged ``R_to_frm`` like the transform.
+
+        For the kinds rigid, rotation, translation and identity: the quaternion of
+        the linear part, the same numbers as ``Rotation.from_matrix(T.linear)``.
+        A linear part that is not a rotation (scale, shear, reflection, a general
+        affine map) raises :class:`NotARotationError` naming the batch indices at
+        fault; ``decompose()`` separates rotation, scale and shear.
+
+        >>> import numpy as np, xyzw as xw
+        >>> T = xw.Transform.from_translation([1, 2, 3]) @ xw.Transform.from_rotation_z(np.pi / 2)
+        >>> T.rotation.as_quat_wxyz().round(6)
+        array([0.707107, 0.      , 0.      , 0.707107])
+        """
+        lin = self.linear
+        if self.kind not in _ROTATION_KINDS:
+            d, err = linalg.rotation_measures(lin)
+            bad = ~((err <= linalg._default_atol(lin)) & (d > 0))
+            host_bad = _checks.host(bad)
+            if host_bad is not None and np.any(host_bad):
+                worst = float(np.max(np.where(host_bad, err, 0.0)))
+                raise NotARotationError(
+                    f"`T.rotation`: the linear part of this {self.kind.value} transform is not a rotation at batch index "
+                    f"{format_indices(host_bad)} (max |LᵀL − I| = {worst:.3g}, det = {float(np.min(np.where(host_bad, d, np.inf))):.6g}); "
+                    "T.decompose() gives its rotation, scale and shear"
+                )
+        return Rotation.from_matrix(lin).with_frames(self.to, self.frm)
 
     @property
     def basis(self) -> tuple[Vector, Vector, Vector]:

@@ -3,9 +3,9 @@ is built (``tools/generate_extension.py``), then compiled here, once. Where no C
 extension is left out and the same kernels run on NumPy and Python floats."""
 
 import os
-from concurrent.futures import ThreadPoolExecutor
 import subprocess
 import sys
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 from typing import Any
 

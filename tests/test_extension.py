@@ -181,28 +181,28 @@ def test_a_loop_checks_every_buffer_before_it_reads_one():
         extension._EXT.scalar_0(1.0)
 
 
+def _load_again():
+    """What the loader decides now (and why), leaving its state as it was."""
+    state = dict(extension._state)
+    try:
+        return extension._load(), extension.status()
+    finally:
+        extension._state.clear()
+        extension._state.update(state)
+
+
 def test_an_extension_built_from_other_kernels_is_not_used(monkeypatch):
     if not BUILT or PURE:
         pytest.skip("no extension here")
     monkeypatch.setattr(extension, "source_hash", lambda files: "another")
-    state = dict(extension._state)
-    try:
-        assert extension._load() is None
-        assert "other kernel sources" in extension.status()
-    finally:
-        extension._state.clear()
-        extension._state.update(state)
+    module, why = _load_again()
+    assert module is None and "other kernel sources" in why
 
 
 def test_xyzw_pure_turns_the_extension_off(monkeypatch):
     monkeypatch.setenv("XYZW_PURE", "1")
-    state = dict(extension._state)
-    try:
-        assert extension._load() is None
-        assert "XYZW_PURE" in extension.status()
-    finally:
-        extension._state.clear()
-        extension._state.update(state)
+    module, why = _load_again()
+    assert module is None and "XYZW_PURE" in why
 
 
 @needs_extension

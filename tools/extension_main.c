@@ -7,6 +7,7 @@
 #define PY_SSIZE_T_CLEAN
 #include <Python.h>
 #include <stdint.h>
+#include <stddef.h>
 #include <string.h>
 
 #if defined(_WIN32)
@@ -40,6 +41,30 @@ static const char *LOOP_SIGNATURES[N_ENTRIES] = {
 static const int LOOP_WIDTHS[2 * N_ENTRIES] = {/*LOOP_WIDTHS*/};
 static const char *SOURCE_FILES[/*N_SOURCE_FILES*/] = {/*SOURCE_FILES*/};
 static const char *SOURCE_HASH = /*SOURCE_HASH*/;
+
+typedef struct {
+    void (*fn)(const double *x, double *out);
+    int n_in, n_out; /* doubles in (the inputs' components, then the numbers) and out */
+} compute_t;
+
+static const compute_t COMPUTES[N_ENTRIES] = {
+/*COMPUTES*/
+};
+
+PyObject *xyzw_box(const double *out, int k, const char *flags, int single) {
+    if (single) return flags[0] == '1' ? PyBool_FromLong(out[0] != 0.0) : PyFloat_FromDouble(out[0]);
+    PyObject *res = PyTuple_New(k);
+    if (res == NULL) return NULL;
+    for (int j = 0; j < k; j++) {
+        PyObject *o = flags[j] == '1' ? PyBool_FromLong(out[j] != 0.0) : PyFloat_FromDouble(out[j]);
+        if (o == NULL) {
+            Py_DECREF(res);
+            return NULL;
+        }
+        PyTuple_SET_ITEM(res, j, o);
+    }
+    return res;
+}
 
 int xyzw_read_args(PyObject *const *args, Py_ssize_t nargs, Py_ssize_t n, double *x) {
     if (nargs != n) {
@@ -204,7 +229,256 @@ static PyObject *run(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
     return PyBool_FromLong(bad);
 }
 
+
+/* ---- fast methods: the common operations of one value in C, the Python method for everything else ----
+ *
+ * A fast method is a method descriptor of a value type. Called on operands of the exact types of one of its
+ * cases, single float64 values (their floats in the slot `_c`) with no frame tags and, for transforms, a
+ * kind its table knows, it reads the floats, runs the kernel's compute function and makes the result
+ * through the type's allocator and the generic attribute setter (no offsets, no reference counts by hand).
+ * Anything else, it hands to the Python method, whose numbers, errors and frame checks it shares. */
+#define MAX_CASES 4
+
+typedef struct {
+    PyObject *other;  /* the second operand's type; NULL for a method of one operand */
+    PyObject *result; /* the result's type */
+    PyObject *kinds;  /* NULL, or (members, table): table[self.kind] or table[self.kind][other.kind], the result's kind or None */
+    PyObject *self_tags, *other_tags, *result_tags; /* the tag slots of each type (its `_TAGS`) */
+    int entry, nonzero;
+} fcase_t;
+
+typedef struct {
+    PyObject *owner;    /* the class: only its exact instances take the C path (a subclass has its own rules) */
+    PyObject *fallback; /* the Python method */
+    PyObject *doc;      /* the docstring, with the Python method's signature first (bytes, kept alive here) */
+    int n_cases;
+    fcase_t cases[MAX_CASES];
+} fast_t;
+
+#define MAX_FAST 24
+static fast_t FAST[MAX_FAST];
+static PyMethodDef FAST_DEFS[MAX_FAST];
+static int n_fast = 0;
+
+static PyObject *S_c, *S_kind, *S_TAGS;
+
+static int tags_clear(PyObject *obj, PyObject *tags) {
+    for (Py_ssize_t i = 0; i < PyTuple_GET_SIZE(tags); i++) {
+        PyObject *v = PyObject_GetAttr(obj, PyTuple_GET_ITEM(tags, i));
+        if (v == NULL) {
+            PyErr_Clear();
+            return 0;
+        }
+        const int none = v == Py_None;
+        Py_DECREF(v);
+        if (!none) return 0;
+    }
+    return 1;
+}
+
+/* the floats of one value's `_c` into x; 0 when it holds anything else (a batch: None) */
+static int read_floats(PyObject *obj, int width, double *x) {
+    PyObject *c = PyObject_GetAttr(obj, S_c);
+    if (c == NULL) {
+        PyErr_Clear();
+        return 0;
+    }
+    int ok = PyTuple_CheckExact(c) && PyTuple_GET_SIZE(c) == width;
+    for (int j = 0; ok && j < width; j++) {
+        PyObject *v = PyTuple_GET_ITEM(c, j);
+        if (PyFloat_CheckExact(v)) x[j] = PyFloat_AS_DOUBLE(v);
+        else ok = 0;
+    }
+    Py_DECREF(c);
+    return ok;
+}
+
+/* the result, or NULL: with an error set, it is raised; without one, the Python method takes the call */
+static PyObject *fast_try(fast_t *f, PyObject *const *args, Py_ssize_t nargs) {
+    if ((PyObject *)Py_TYPE(args[0]) != f->owner) return NULL;
+    for (int i = 0; i < f->n_cases; i++) {
+        const fcase_t *c = &f->cases[i];
+        if (c->other == NULL ? nargs != 1 : (nargs != 2 || (PyObject *)Py_TYPE(args[1]) != c->other)) continue;
+        const entry_t *e = &ENTRIES[c->entry];
+        const compute_t *k = &COMPUTES[c->entry];
+        double x[40], out[24];
+        if (k->n_in > 40 || k->n_out > 24) return NULL;
+        if (!read_floats(args[0], e->widths[0], x)) return NULL;
+        if (c->other != NULL && !read_floats(args[1], e->widths[1], x + e->widths[0])) return NULL;
+        if (!tags_clear(args[0], c->self_tags) || (c->other != NULL && !tags_clear(args[1], c->other_tags))) return NULL;
+        PyObject *kind = NULL;
+        if (c->kinds != NULL) { /* (members, table): the kinds by identity, the result's kind by their positions */
+            PyObject *members = PyTuple_GET_ITEM(c->kinds, 0), *table = PyTuple_GET_ITEM(c->kinds, 1);
+            PyObject *row = table;
+            for (int side = 0; side < (c->other != NULL ? 2 : 1); side++) {
+                PyObject *k_obj = PyObject_GetAttr(args[side], S_kind);
+                if (k_obj == NULL) return NULL;
+                Py_ssize_t at = -1;
+                for (Py_ssize_t m = 0; m < PyTuple_GET_SIZE(members); m++)
+                    if (PyTuple_GET_ITEM(members, m) == k_obj) at = m;
+                Py_DECREF(k_obj);
+                if (at < 0 || !PyTuple_Check(row) || at >= PyTuple_GET_SIZE(row)) return NULL;
+                row = PyTuple_GET_ITEM(row, at);
+            }
+            if (row == Py_None) return NULL; /* a kind the table does not decide: the Python method does */
+            kind = row; /* borrowed from the table, which lives as long as the method */
+        }
+        if (c->nonzero) {
+            int any = 0;
+            for (int j = 0; j < e->widths[0]; j++) any |= x[j] != 0.0;
+            if (!any) return NULL; /* the Python method raises, naming the argument */
+        }
+        k->fn(x, out);
+        PyTypeObject *rt = (PyTypeObject *)c->result;
+        PyObject *obj = rt->tp_alloc(rt, 0);
+        if (obj == NULL) return NULL;
+        PyObject *floats = PyTuple_New(k->n_out);
+        int ok = floats != NULL;
+        for (int j = 0; ok && j < k->n_out; j++) {
+            PyObject *v = PyFloat_FromDouble(out[j]);
+            if (v == NULL) ok = 0;
+            else PyTuple_SET_ITEM(floats, j, v);
+        }
+        ok = ok && PyObject_GenericSetAttr(obj, S_c, floats) == 0;
+        Py_XDECREF(floats);
+        for (Py_ssize_t j = 0; ok && j < PyTuple_GET_SIZE(c->result_tags); j++)
+            ok = PyObject_GenericSetAttr(obj, PyTuple_GET_ITEM(c->result_tags, j), Py_None) == 0;
+        if (ok && kind != NULL) ok = PyObject_GenericSetAttr(obj, S_kind, kind) == 0;
+        if (!ok) {
+            Py_DECREF(obj);
+            return NULL;
+        }
+        return obj;
+    }
+    return NULL;
+}
+
+/* a method descriptor's C function: (self, *args) through fast_try, else the Python method */
+static PyObject *fast_entry(fast_t *f, PyObject *self, PyObject *const *args, size_t nargsf, PyObject *kwnames) {
+    const Py_ssize_t nargs = PyVectorcall_NARGS(nargsf);
+    const Py_ssize_t nkw = kwnames == NULL ? 0 : PyTuple_GET_SIZE(kwnames);
+    PyObject *argv[8];
+    if (nargs + nkw + 1 > 8) {
+        PyErr_SetString(PyExc_TypeError, "too many arguments");
+        return NULL;
+    }
+    argv[0] = self;
+    for (Py_ssize_t i = 0; i < nargs + nkw; i++) argv[1 + i] = args[i];
+    if (nkw == 0 && nargs <= 1) {
+        PyObject *res = fast_try(f, argv, nargs + 1);
+        if (res != NULL || PyErr_Occurred()) return res;
+    }
+    return PyObject_Vectorcall(f->fallback, argv, (size_t)(nargs + 1), kwnames);
+}
+
+#define FAST_ENTRY(i) \
+    static PyObject *fast_##i(PyObject *self, PyObject *const *args, Py_ssize_t nargs, PyObject *kwnames) { \
+        return fast_entry(&FAST[i], self, args, (size_t)nargs, kwnames); \
+    }
+FAST_ENTRY(0) FAST_ENTRY(1) FAST_ENTRY(2) FAST_ENTRY(3) FAST_ENTRY(4) FAST_ENTRY(5) FAST_ENTRY(6) FAST_ENTRY(7)
+FAST_ENTRY(8) FAST_ENTRY(9) FAST_ENTRY(10) FAST_ENTRY(11) FAST_ENTRY(12) FAST_ENTRY(13) FAST_ENTRY(14) FAST_ENTRY(15)
+FAST_ENTRY(16) FAST_ENTRY(17) FAST_ENTRY(18) FAST_ENTRY(19) FAST_ENTRY(20) FAST_ENTRY(21) FAST_ENTRY(22) FAST_ENTRY(23)
+typedef PyObject *(*fast_fn)(PyObject *, PyObject *const *, Py_ssize_t, PyObject *);
+static const fast_fn FAST_FNS[MAX_FAST] = {fast_0, fast_1, fast_2, fast_3, fast_4, fast_5, fast_6, fast_7, fast_8, fast_9,
+    fast_10, fast_11, fast_12, fast_13, fast_14, fast_15, fast_16, fast_17, fast_18, fast_19, fast_20, fast_21, fast_22, fast_23};
+
+static PyObject *tags_of(PyObject *type) {
+    PyObject *tags = PyObject_GetAttr(type, S_TAGS);
+    if (tags != NULL && !PyTuple_Check(tags)) {
+        Py_DECREF(tags);
+        PyErr_SetString(PyExc_TypeError, "a fast method's types name their tag slots in a tuple `_TAGS`");
+        return NULL;
+    }
+    return tags;
+}
+
+/* fast_method(owner, name, doc, fallback, cases): the method descriptor of `owner` named `name`; each case is
+ * (other type, False for none, None for the owner; compiled entry; result type, None for the owner;
+ * (kind members, table) or None; nonzero). Made once per method, when its module is imported. */
+static PyObject *fast_method(PyObject *self, PyObject *args) {
+    (void)self;
+    PyObject *owner, *name, *doc, *fallback, *cases;
+    if (!PyArg_ParseTuple(args, "O!UUOO!", &PyType_Type, &owner, &name, &doc, &fallback, &PyTuple_Type, &cases)) return NULL;
+    const Py_ssize_t n = PyTuple_GET_SIZE(cases);
+    if (n < 1 || n > MAX_CASES) {
+        PyErr_Format(PyExc_ValueError, "a fast method has 1 to %d cases", MAX_CASES);
+        return NULL;
+    }
+    if (n_fast >= MAX_FAST) {
+        PyErr_SetString(PyExc_RuntimeError, "no room for another fast method");
+        return NULL;
+    }
+    fast_t f;
+    memset(&f, 0, sizeof f);
+    int ok = 1;
+    for (Py_ssize_t i = 0; ok && i < n; i++) {
+        PyObject *other, *result, *kinds;
+        int entry, nonzero;
+        if (!PyArg_ParseTuple(PyTuple_GET_ITEM(cases, i), "OiOOp", &other, &entry, &result, &kinds, &nonzero)) {
+            ok = 0;
+            break;
+        }
+        fcase_t *c = &f.cases[i];
+        if (entry < 0 || entry >= N_ENTRIES) {
+            PyErr_Format(PyExc_IndexError, "no compiled kernel %d", entry);
+            ok = 0;
+            break;
+        }
+        c->entry = entry;
+        c->nonzero = nonzero;
+        c->other = other == Py_False ? NULL : other == Py_None ? owner : other;
+        c->result = result == Py_None ? owner : result;
+        Py_XINCREF(c->other);
+        Py_INCREF(c->result);
+        if (kinds != Py_None) {
+            if (!PyTuple_Check(kinds) || PyTuple_GET_SIZE(kinds) != 2) {
+                PyErr_SetString(PyExc_TypeError, "a fast method's kinds are (members, table)");
+                ok = 0;
+                break;
+            }
+            c->kinds = kinds;
+            Py_INCREF(kinds);
+        }
+        if ((c->other != NULL) + 1 != ENTRIES[entry].n_in || !PyType_Check(c->result) || (c->other != NULL && !PyType_Check(c->other))) {
+            PyErr_Format(PyExc_TypeError, "fast method case %zd does not fit compiled kernel %d (%s)", i, entry, LOOP_SIGNATURES[entry]);
+            ok = 0;
+            break;
+        }
+        c->self_tags = tags_of(owner);
+        c->other_tags = c->other == NULL ? PyTuple_New(0) : tags_of(c->other);
+        c->result_tags = tags_of(c->result);
+        if (!c->self_tags || !c->other_tags || !c->result_tags) ok = 0;
+    }
+    PyObject *name_bytes = ok ? PyUnicode_AsUTF8String(name) : NULL;
+    PyObject *doc_bytes = name_bytes ? PyUnicode_AsUTF8String(doc) : NULL;
+    if (!ok || doc_bytes == NULL) {
+        for (int i = 0; i < MAX_CASES; i++) {
+            fcase_t *c = &f.cases[i];
+            Py_XDECREF(c->other);
+            Py_XDECREF(c->result);
+            Py_XDECREF(c->kinds);
+            Py_XDECREF(c->self_tags);
+            Py_XDECREF(c->other_tags);
+            Py_XDECREF(c->result_tags);
+        }
+        Py_XDECREF(name_bytes);
+        return NULL;
+    }
+    const int i = n_fast++;
+    f.n_cases = (int)n;
+    Py_INCREF(fallback);
+    f.fallback = fallback;
+    Py_INCREF(owner);
+    f.owner = owner;
+    f.doc = doc_bytes; /* name_bytes lives as long: both are referenced by the method's definition forever */
+    FAST[i] = f;
+    FAST_DEFS[i] = (PyMethodDef){PyBytes_AS_STRING(name_bytes), (PyCFunction)(void (*)(void))FAST_FNS[i], METH_FASTCALL | METH_KEYWORDS,
+                                 PyBytes_AS_STRING(doc_bytes)};
+    return PyDescr_NewMethod((PyTypeObject *)owner, &FAST_DEFS[i]);
+}
+
 static PyMethodDef methods[] = {
+    {"fast_method", fast_method, METH_VARARGS, "fast_method(owner, name, doc, fallback, cases): a method of one value run in C"},
     {"run", (PyCFunction)(void (*)(void))run, METH_FASTCALL, "run(index, out, threads, *inputs): a compiled loop over a flat batch"},
 /*METHODS*/
     {NULL, NULL, 0, NULL},
@@ -213,6 +487,10 @@ static PyMethodDef methods[] = {
 static struct PyModuleDef definition = {PyModuleDef_HEAD_INIT, "xyzw._ext", "xyzw's kernels, compiled when it was built", -1, methods};
 
 PyMODINIT_FUNC PyInit__ext(void) {
+    S_c = PyUnicode_InternFromString("_c");
+    S_kind = PyUnicode_InternFromString("kind");
+    S_TAGS = PyUnicode_InternFromString("_TAGS");
+    if (!S_c || !S_kind || !S_TAGS) return NULL;
     PyObject *m = PyModule_Create(&definition);
     if (m == NULL) return NULL;
     PyObject *sigs = PyTuple_New(N_ENTRIES), *widths = PyTuple_New(N_ENTRIES), *scalars = PyTuple_New(N_ENTRIES);

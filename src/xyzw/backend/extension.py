@@ -124,3 +124,63 @@ def run(kernel: Any, flat: Any, threads: int) -> tuple[Any, bool, int, bool] | N
     out = np.empty((flat.n, width), dtype=dtype)
     bad = _EXT.run(index, out, threads, *args)
     return out, not bad, width, single
+
+
+OWNER = None  # in a fast method's case: the class the method is defined in
+ONE_OPERAND = False  # in a fast method's case: a method of ``self`` alone
+
+
+_python_methods: dict[tuple[type, str], Any] = {}
+
+
+def python_method(cls: type, name: str) -> Any:
+    """The Python method behind ``cls.name`` (the fast method's, or the method itself)."""
+    return _python_methods.get((cls, name), vars(cls)[name])
+
+
+def _text_signature(name: str, fn: Any) -> str:
+    """The docstring of a method descriptor: its signature first (``inspect.signature`` reads it), then the
+    Python method's docstring."""
+    import inspect
+
+    params = ", ".join(["$self", *(p for p in list(inspect.signature(fn).parameters)[1:])])
+    return f"{name}({params})\n--\n\n{inspect.getdoc(fn) or ''}"
+
+
+def install_fast_methods(cls: type, **methods: tuple[tuple[Any, Any, tuple[int, ...], Any, Any, bool], ...]) -> None:
+    """Each ``name=cases`` makes ``cls.name`` a method descriptor that runs in C for its plainest operands
+    and calls the Python method ``cls.name`` for everything else, where the extension is built.
+
+    Each case is ``(other, kernel, widths, result, kinds, nonzero)``: the exact type of the second operand
+    (:data:`ONE_OPERAND` for none, :data:`OWNER` for ``cls``), the kernel and the widths of its signature,
+    the result's type, and for transforms a dict from ``self.kind`` (or ``(self.kind, other.kind)``) to the
+    result's kind. The C method takes a call when the operands are of exactly those types, single float64
+    values with no frame tags (every slot their types name in ``_TAGS`` None), of a kind the dict holds,
+    and (with ``nonzero``) ``self`` not all zeros; it runs the kernel's compiled function and makes the
+    result, tags None. Every other call goes, unchanged, to the Python method, whose numbers, errors and
+    frame checks are the same. Called by a type's module right after its classes are defined (a case may
+    name a class defined after ``cls``); nothing changes a class after import.
+    """
+    if _EXT is None:
+        return
+    for name, cases in methods.items():
+        fallback = vars(cls)[name]
+        spec = []
+        for other, kernel, widths, result, kinds, nonzero in cases:
+            kname = kernel_name(kernel)
+            index = None if kname is None else _state["loops"].get(signature(kname, widths, {}, ()))
+            if index is None:
+                break
+            table = None if kinds is None else _kind_table(kinds, other is not ONE_OPERAND)
+            spec.append((other, index, result, table, bool(nonzero)))
+        else:
+            _python_methods[(cls, name)] = fallback
+            setattr(cls, name, _EXT.fast_method(cls, name, _text_signature(name, fallback), fallback, tuple(spec)))
+
+
+def _kind_table(kinds: dict[Any, Any], two: bool) -> tuple[tuple[Any, ...], tuple[Any, ...]]:
+    """A dict of kinds as (members, table) for the C method, which finds kinds by identity, not by hash."""
+    members = tuple(dict.fromkeys(k for key in kinds for k in (key if two else (key,))))
+    if two:
+        return members, tuple(tuple(kinds.get((a, b)) for b in members) for a in members)
+    return members, tuple(kinds.get(a) for a in members)

@@ -17,6 +17,7 @@ import numpy as np
 from xyzw.arrays import format as _format
 from xyzw.arrays import linalg
 from xyzw.backend import checks as _checks
+from xyzw.backend import extension as _x
 from xyzw.backend import lift as _lift
 from xyzw.backend.dispatch import Traced, apply, apply_array, call, call_checking, call_finite, traced
 from xyzw.backend.pytree import pytree
@@ -142,6 +143,7 @@ class Rotation(Lazy):
     """
 
     __slots__ = ("frm", "to")
+    _TAGS = ("to", "frm")  # the frame tags (the fast methods take untagged values only)
     TRAILING = (4,)
     to: str | None
     frm: str | None
@@ -638,3 +640,13 @@ def _t(t: Any) -> Any:
     if isinstance(a, np.ndarray) and a.ndim == 0:
         return float(a)
     return a
+
+# the common operations on one value in C (the extension's, where it is built), the Python methods otherwise
+_x.install_fast_methods(
+    Rotation,
+    __matmul__=(
+        (_x.OWNER, _q.compose_renormalized, (4, 4), _x.OWNER, None, False),
+        (Vector, _q.rotate, (4, 3), Vector, None, False),
+        (Point, _q.rotate, (4, 3), Point, None, False),
+    ),
+)

@@ -24,6 +24,7 @@ import numpy as np
 from xyzw.arrays import format as _format
 from xyzw.arrays import linalg
 from xyzw.backend import checks as _checks
+from xyzw.backend import extension as _x
 from xyzw.backend import lift as _lift
 from xyzw.backend.dispatch import apply, apply_traced, call, call_checking, traced
 from xyzw.backend.pytree import pytree
@@ -171,6 +172,7 @@ class Transform(Lazy):
     """
 
     __slots__ = ("frm", "kind", "to")
+    _TAGS = ("to", "frm")  # the frame tags (the fast methods take untagged values only)
     TRAILING = (4, 4)
     kind: TransformKind
     to: str | None
@@ -725,3 +727,28 @@ def _rotation_as_transform(rotation: Rotation) -> Transform:
 
 
 _rotation_module._ABOVE["as_transform"] = _rotation_as_transform  # Rotation.as_transform
+
+
+def _composed_kinds() -> dict[tuple[TransformKind, TransformKind], TransformKind]:
+    """The kinds of products that the kinds alone decide (a scale's matrix decides the others)."""
+    out = {}
+    for ka in TransformKind:
+        for kb in TransformKind:
+            la, lb = _PARTS[ka][0], _PARTS[kb][0]
+            if (la == _DIAG and lb not in (_I, _DIAG)) or (lb == _DIAG and la not in (_I, _DIAG)):
+                continue
+            out[(ka, kb)] = compose_kind(ka, kb, None, None)
+    return out
+
+
+# the common operations on one value in C (the extension's, where it is built), the Python methods otherwise
+_x.install_fast_methods(
+    Transform,
+    __matmul__=(
+        (_x.OWNER, _aff.compose, (16, 16), _x.OWNER, _composed_kinds(), False),
+        (Point, _aff.apply_point, (16, 3), Point, None, False),
+        (Vector, _aff.apply_vector, (16, 3), Vector, None, False),
+        (Homogeneous, _aff.apply_homogeneous, (16, 4), Homogeneous, None, False),
+    ),
+    inverse=((_x.ONE_OPERAND, _aff.inverse_orthogonal, (16,), _x.OWNER, {k: k for k in (K.ROTATION, K.RIGID, K.ORTHOGONAL)}, False),),
+)

@@ -26,6 +26,7 @@ from xyzw.arrays import format as _format
 from xyzw.arrays.vec import require_nonzero
 from xyzw.arrays.vec import t_param as _t_vec
 from xyzw.backend import checks as _checks
+from xyzw.backend import extension as _x
 from xyzw.backend.dispatch import apply, apply_traced, call, traced
 from xyzw.backend.pytree import pytree
 from xyzw.backend.values import Lazy, array_repr, finite_floats, join_frames, readonly, single_components, slot_setters
@@ -61,6 +62,7 @@ class _Triple(Lazy):
     """A batch of 3-component values with an optional frame tag."""
 
     __slots__ = ("frame",)
+    _TAGS = ("frame",)  # the frame tag (the fast methods take untagged values only)
     frame: str | None
     TRAILING = (3,)
 
@@ -303,6 +305,7 @@ class Homogeneous(Lazy):
     """
 
     __slots__ = ()
+    _TAGS = ()  # no frame tag
     TRAILING = (4,)
 
     def __init__(self, *components: Any) -> None:
@@ -405,3 +408,18 @@ _SUB = traced(_vec.sub, (3, 3))
 _NEG = traced(_vec.neg, (3,))
 _CROSS = traced(_vec.cross, (3, 3))
 _NORMALIZE = traced(_vec.normalize, (3,))
+
+# the common operations on one value in C (the extension's, where it is built), the Python methods otherwise
+_x.install_fast_methods(
+    Vector,
+    __add__=((_x.OWNER, _vec.add, (3, 3), _x.OWNER, None, False), (Point, _vec.add, (3, 3), Point, None, False)),
+    __sub__=((_x.OWNER, _vec.sub, (3, 3), _x.OWNER, None, False),),
+    __neg__=((_x.ONE_OPERAND, _vec.neg, (3,), _x.OWNER, None, False),),
+    cross=((_x.OWNER, _vec.cross, (3, 3), _x.OWNER, None, False),),
+    normalized=((_x.ONE_OPERAND, _vec.normalize, (3,), _x.OWNER, None, True),),
+)
+_x.install_fast_methods(
+    Point,
+    __add__=((Vector, _vec.add, (3, 3), _x.OWNER, None, False),),
+    __sub__=((_x.OWNER, _vec.sub, (3, 3), Vector, None, False), (Vector, _vec.sub, (3, 3), _x.OWNER, None, False)),
+)

@@ -119,6 +119,9 @@ def lock_tolerance(dtype: Any) -> float:
 _TO_QUAT: dict[tuple[tuple[int, int, int], str], Traced] = {}
 
 
+_EULER_ONE: dict[tuple[str, str], Traced] = {}  # (seq, frame) as given, once valid -> one triple's function
+
+
 def one_triple(axes: tuple[int, int, int], frame: str) -> Traced:
     """The unit quaternion of one triple of floats, ``one_triple(axes, frame).f(a0, a1, a2)``: the kernel
     traced into one function of them (the extension's, where it is built)."""
@@ -281,11 +284,26 @@ class Rotation(Lazy):
     @classmethod
     def from_euler(cls, angles: Any, seq: str, *, frame: str) -> Rotation:
         """From Euler angles; see :class:`xyzw.Euler` for ``seq`` and ``frame``."""
+        if type(angles) is _NDARRAY and angles.shape == (3,) and angles.dtype is _F64:
+            # one float64 triple of a convention seen before (as given): its floats through the kernel
+            one = _EULER_ONE.get((seq, frame)) if type(seq) is str and type(frame) is str else None
+            if one is not None:
+                c = angles.tolist()
+                s = c[0] + c[1] + c[2]
+                if s - s == 0.0:  # finite (an inf or NaN, or an overflowing sum, takes the checks below)
+                    obj = _new(cls)
+                    _set_floats(obj, one.f(*c))
+                    _set_to(obj, None)
+                    _set_frm(obj, None)
+                    return obj
         axes = parse_seq(seq)[1]
         f = parse_frame(frame)
         c = finite_floats(angles, 3)
         if c is not None:  # one triple: its floats through the kernel, no array made
-            return cls._trusted(one_triple(axes, f).f(*c))
+            one = one_triple(axes, f)
+            if type(seq) is str and type(frame) is str:
+                _EULER_ONE[(seq, frame)] = one
+            return cls._trusted(one.f(*c))
         a = _checks.float_array(angles, "angles", (3,))
         return cls._trusted(call(_q.from_euler_angles, a, axes=axes, intrinsic=f == "intrinsic"))
 

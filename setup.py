@@ -17,8 +17,9 @@ GENERATED = HERE / "build" / "xyzw-generated"
 PARTS = 4  # tools/generate_extension.py PARTS
 SOURCES = [f"build/xyzw-generated/_ext_part{k}.c" for k in range(PARTS)] + ["build/xyzw-generated/_ext_main.c"]
 
-# each + - * / and sqrt rounded as Python and NumPy round it: no contraction into FMA, no fast-math
-UNIX_FLAGS = ["-O3", "-ffp-contract=off", "-fno-math-errno", "-std=c99", "-Wno-unused-function"]
+# each + - * / and sqrt rounded as Python and NumPy round it: no contraction into FMA, no fast-math; without
+# errno and trapping, sqrt is an instruction and both sides of a select may be computed, so the loops vectorise
+UNIX_FLAGS = ["-O3", "-ffp-contract=off", "-fno-math-errno", "-fno-trapping-math", "-std=c99", "-Wno-unused-function"]
 MSVC_FLAGS = ["/O2", "/fp:precise"]
 
 

@@ -126,14 +126,14 @@ def loop_source(i: int, t: Traced, ctype: str) -> str:
         body.append(f"out[{width} * k + {m}] = o{m};")
         if not boolean and ref[0] in "ta":  # a traced value (a literal is finite)
             finite.append(f"(o{m} - o{m})")
-    if finite:  # r - r is NaN exactly when r is inf or NaN
+    if finite:  # r - r is NaN exactly when r is inf or NaN; a flag of the outputs' type keeps the loop vectorisable
         body.append(f"const {ctype} nf = {' + '.join(finite)};")
-        body.append("bad |= nf != nf;")
+        body.append("bad = nf != nf ? 1 : bad;")
     inner = "".join(f"        {s}\n" for s in body)
     fn = f"body_{i}_{suffix}"
     src = (
         f"static XYZW_INLINE int {fn}({params}{ctype} *restrict out, int64_t lo, int64_t hi) {{\n"
-        f"    int bad = 0;\n    for (int64_t k = lo; k < hi; k++) {{\n{inner}    }}\n    return bad;\n}}\n\n"
+        f"    {ctype} bad = 0;\n    for (int64_t k = lo; k < hi; k++) {{\n{inner}    }}\n    return bad != 0;\n}}\n\n"
     )
     widths = [len(c) for c in t.in_names]
 

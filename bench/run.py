@@ -1,6 +1,8 @@
 """One command: xyzw against every peer in the same run, and the ratio tables.
 
-    .venv/bin/python bench/run.py [--n 1000000] [--out docs/performance.md]
+    .venv/bin/python bench/startup_memory.py > bench/startup.json
+    .venv/bin/python bench/run.py --results bench/results.json --startup bench/startup.json --out docs/performance.md
+    .venv/bin/python bench/run.py --render bench/results.json --startup bench/startup.json --out docs/performance.md
 
 Runs ``peers_bench.py`` (the peers' adapters) with ``xyzw_plugin.py`` in both
 regimes, then reports per operation: xyzw's time, the fastest peer (numba

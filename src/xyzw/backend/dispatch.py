@@ -142,7 +142,7 @@ def call(kernel: Any, *arrays: Any, out: str = "vec", trailing: tuple[int, ...] 
     if largest and out != "bool" and _use["extension"] and _extension.available():
         flat = _lift.flatten(arrays, params, matrix)
         if flat is not None and flat.n:
-            done = _extension.run(kernel, flat, _lift.span_threads(flat.n, _lift.cores()))
+            done = _extension.run(kernel, flat, _lift.span_threads(flat.n))
             if done is not None:
                 res, _finite.known, _, single = done
                 res = res.reshape(flat.shape) if single else res.reshape(*flat.shape, res.shape[-1])

@@ -99,6 +99,25 @@ def scalar(name: str | None, widths: tuple[int, ...], static: dict[str, Any], dy
     return _state["scalars"].get(signature(name, widths, static, dyn))
 
 
+_indices: dict[Any, int | None] = {}
+
+
+def loop_index(kernel: Any, widths: tuple[int, ...], static: dict[str, Any], dyn: tuple[str, ...]) -> int | None:
+    """The extension's entry of a kernel signature (None: not in the catalogue), looked up once per signature
+    (the batch path asks on every call)."""
+    try:
+        key = (kernel, widths, tuple(static.items()), dyn)
+        return _indices[key]
+    except KeyError:
+        pass
+    except TypeError:  # an unhashable parameter: no compiled loop
+        return None
+    name = kernel_name(kernel)
+    index = None if name is None else _state["loops"].get(signature(name, widths, static, dyn))
+    _indices[key] = index
+    return index
+
+
 _F64 = np.dtype(np.float64)
 _F32 = np.dtype(np.float32)
 
@@ -109,11 +128,8 @@ def run(kernel: Any, flat: Any, threads: int) -> tuple[Any, bool, int, bool] | N
     or None when the extension has no loop for this signature."""
     if _EXT is None:
         return None
-    name = kernel_name(kernel)
-    if name is None:
-        return None
     n_pos = len(flat.inputs) - len(flat.dyn)
-    index = _state["loops"].get(signature(name, tuple(flat.widths[:n_pos]), flat.static, tuple(flat.dyn)))
+    index = loop_index(kernel, tuple(flat.widths[:n_pos]), flat.static, tuple(flat.dyn))
     if index is None:
         return None
     width, single = _state["widths"][index]
@@ -167,8 +183,7 @@ def install_fast_methods(cls: type, **methods: tuple[tuple[Any, Any, tuple[int, 
         fallback = vars(cls)[name]
         spec = []
         for other, kernel, widths, result, kinds, nonzero in cases:
-            kname = kernel_name(kernel)
-            index = None if kname is None else _state["loops"].get(signature(kname, widths, {}, ()))
+            index = loop_index(kernel, widths, {}, ())
             if index is None:
                 break
             table = None if kinds is None else _kind_table(kinds, other is not ONE_OPERAND)

@@ -194,12 +194,13 @@ def cores() -> int:
     return len(affinity(0)) if affinity is not None else os.cpu_count() or 1
 
 
-def span_threads(n: int, threads: int) -> int:
+def span_threads(n: int) -> int:
     """The threads that share a batch of ``n`` in a compiled loop: 1 below :data:`SPAN_MIN` elements or off
-    the main thread, else up to ``threads`` with at least half of :data:`SPAN_MIN` each."""
+    the main thread, else up to every core with at least half of :data:`SPAN_MIN` each (the cores are asked
+    for only then: it is a system call)."""
     if n < SPAN_MIN or threading.current_thread() is not threading.main_thread():
         return 1
-    return max(1, min(threads, n // max(1, SPAN_MIN // 2)))
+    return max(1, min(cores(), n // max(1, SPAN_MIN // 2)))
 
 
 def run_blocked(kernel: Any, flat: Flat, out: str, dtype: Any) -> Any:

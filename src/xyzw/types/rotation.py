@@ -291,11 +291,7 @@ class Rotation(Lazy):
                 c = angles.tolist()
                 s = c[0] + c[1] + c[2]
                 if s - s == 0.0:  # finite (an inf or NaN, or an overflowing sum, takes the checks below)
-                    obj = _new(cls)
-                    _set_floats(obj, one.f(*c))
-                    _set_to(obj, None)
-                    _set_frm(obj, None)
-                    return obj
+                    return cls._trusted(one.f(*c))
         axes = parse_seq(seq)[1]
         f = parse_frame(frame)
         c = finite_floats(angles, 3)

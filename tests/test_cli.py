@@ -160,7 +160,7 @@ BAD = [
     (("convert", "--from", "matrix", "2", "0", "0", "0", "2", "0", "0", "0", "2"), 1, "not a rotation"),
     (("convert", "--from", "matrix", "-1", "0", "0", "0", "1", "0", "0", "0", "1"), 1, "Non-positive determinant"),
     (("convert", "--from", "spinor", "1"), 2, "invalid choice"),
-    (("convert", "--from", "rotvec", "--bogus", "1", "2", "3"), 2, "unrecognized arguments"),
+    (("convert", "--from", "rotvec", "--bogus", "1", "2", "3"), 2, "unknown option --bogus"),
     (("transform", "{t}/missing.npy", "{t}/o.npy", "--scale", "2"), 1, "not found"),
     (("transform", "{t}/bad.csv", "{t}/o.npy", "--scale", "2"), 1, "data row 2 is not numbers"),
     (("transform", "{t}/ragged.csv", "{t}/o.npy", "--scale", "2"), 1, "has 2 columns"),
@@ -207,7 +207,7 @@ def test_killed_midway_leaves_no_partial_output(tmp_path):
         stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
     )  # fmt: skip
     deadline = time.time() + 60
-    while time.time() < deadline and not any(p.name.startswith(".out.csv.xyzw-tmp") for p in tmp_path.iterdir()):
+    while time.time() < deadline and not any(p.name.startswith(".out.csv.") and ".xyzw-tmp-" in p.name for p in tmp_path.iterdir()):
         time.sleep(0.02)
     time.sleep(0.2)
     assert proc.poll() is None, "the run finished before it could be interrupted"

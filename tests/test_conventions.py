@@ -235,3 +235,20 @@ def test_a_rigid_transforms_rotation_is_its_linear_part():
     np.testing.assert_allclose((xw.Transform.from_translation(T.translation) @ T.rotation.as_transform()).matrix, T.matrix, atol=1e-15)
     with pytest.raises(xw.NotARotationError, match="decompose"):
         _ = (T @ xw.Transform.from_scaling(2.0)).rotation
+
+
+def test_degrees_keyword_is_a_rad_equals_a_deg_times_pi_over_180():
+    """``from_euler(a, degrees=True)`` is ``from_euler(a · π/180)``, and ``as_euler(degrees=True).angles`` is
+    the radians times 180/π; radians are the default."""
+    a = np.array([12.0, -34.0, 156.0])
+    r = xw.Rotation.from_euler(a, "YXZ", frame="extrinsic", degrees=True)
+    assert r.allclose(xw.Rotation.from_euler(a * np.pi / 180, "YXZ", frame="extrinsic"), atol=1e-15)
+    e = r.as_euler("YXZ", frame="extrinsic", degrees=True)
+    assert np.allclose(e.angles, r.as_euler("YXZ", frame="extrinsic").angles * 180 / np.pi, atol=1e-12)
+
+
+def test_rotation_equality_is_q_or_minus_q():
+    """``R1 == R2`` exactly when q₁ = q₂ or q₁ = −q₂ (the same rotation), component for component."""
+    q = np.array([0.5, 0.5, -0.5, 0.5])
+    assert xw.Rotation.from_quat_wxyz(q) == xw.Rotation.from_quat_wxyz(-q)
+    assert xw.Quaternion.from_wxyz(q) != xw.Quaternion.from_wxyz(-q)  # as quaternions they differ

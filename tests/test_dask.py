@@ -49,7 +49,8 @@ def test_operations_are_lazy_with_one_fused_task_per_chunk(monkeypatch, op):
     assert isinstance(out, da.Array)
     assert fused_calls == []  # nothing has run yet
     got = out.compute(scheduler="synchronous")
-    assert fused_calls == [True] * 4  # one compiled loop per chunk
+    # one compiled loop per chunk (two for compose: the translations are made by one too)
+    assert fused_calls == [True] * (8 if op == "compose" else 4)
     np.testing.assert_allclose(got, ref(pts.compute()), rtol=1e-14, atol=1e-14)
 
 
@@ -112,7 +113,7 @@ def test_cli_transform_with_dask_matches_the_streaming_path(tmp_path):
     rows = np.random.default_rng(0).standard_normal((300_000, 6))
     src = tmp_path / "in.npy"
     np.save(src, rows)
-    steps = ["--rotate-z", "30", "--translate", "1", "2", "3", "--scale", "2", "1", "1"]
+    steps = ["--rotate-z", "30deg", "--translate", "1", "2", "3", "--scale", "2", "1", "1"]
     plain, chunked = tmp_path / "plain.npy", tmp_path / "dask.npy"
     assert _run_cli("transform", str(src), str(plain), *steps).returncode == 0
     r = _run_cli("transform", str(src), str(chunked), *steps, "--dask", "--chunk", "70000")
@@ -135,11 +136,11 @@ def test_cli_transform_on_a_scheduler(tmp_path):
 def test_cli_dask_errors_are_one_line(tmp_path):
     src = tmp_path / "in.csv"
     src.write_text("1,2,3\n")
-    r = _run_cli("transform", str(src), str(tmp_path / "o.csv"), "--rotate-x", "90", "--dask")
+    r = _run_cli("transform", str(src), str(tmp_path / "o.csv"), "--rotate-x", "90deg", "--dask")
     assert r.returncode == 1 and "--dask reads and writes .npy" in r.stderr and "Traceback" not in r.stderr
     npy = tmp_path / "in.npy"
     np.save(npy, np.zeros((4, 3)))
-    r = _run_cli("transform", str(npy), str(tmp_path / "o.npy"), "--rotate-x", "90", "--scheduler", "tcp://127.0.0.1:9")
+    r = _run_cli("transform", str(npy), str(tmp_path / "o.npy"), "--rotate-x", "90deg", "--scheduler", "tcp://127.0.0.1:9")
     assert r.returncode == 1 and "scheduler" in r.stderr and "Traceback" not in r.stderr
     assert not (tmp_path / "o.npy").exists()
 

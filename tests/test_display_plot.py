@@ -44,14 +44,18 @@ def test_plots_return_axes_and_draw(plt, tmp_path):
     g = xw.FrameGraph()
     g.add("a", parent="world", T_parent_child=T)
     g.add("b", parent="a", T_parent_child=T)
+    plt.figure()  # each picture in its own figure: the functions draw into the current one
     ax2 = plot.frames(g)
     assert len(ax2.collections) == 9
+    plt.figure()
     ax3 = plot.basis(xw.Transform.from_scaling([2, 1, 1]))
     assert len(ax3.collections) == 6
     cam = xw.Camera.look_at([3, 3, 3], [0, 0, 0], [0, 0, 1], forward="-z")
     proj = xw.Projection.perspective(0.8, 1.5, 0.5, 5, forward="-z", depth_range=(-1, 1))
+    plt.figure()
     ax4 = plot.camera(cam, proj)
     assert len(ax4.lines) == 6
+    plt.figure()
     ax5 = plot.trajectory(xw.Rotation.identity().slerp(xw.Rotation.about_x(2.0), np.linspace(0, 1, 20)))
     assert len(ax5.lines) >= 1
     ax5.figure.savefig(tmp_path / "t.png")

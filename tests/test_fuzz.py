@@ -157,3 +157,31 @@ def test_mesh_readers_reject_bad_files(tmp_path, name, content):
     p.write_bytes(content)
     with pytest.raises(xw.XyzwError):
         xio.read_mesh(p)
+
+
+_HUGE = st.floats(min_value=-1.7976931348623157e308, max_value=1.7976931348623157e308, allow_nan=False, allow_infinity=False)
+
+
+@settings(max_examples=BUDGET, suppress_health_check=[HealthCheck.too_slow])
+@given(st.lists(_HUGE, min_size=6, max_size=6), st.sampled_from([np.float32, np.float64]), st.integers(1, 3))
+def test_the_overflow_ladder_is_finite_or_non_finite_error(values, dtype, n):
+    """Sums, products and transforms of finite values anywhere up to ±1.8e308: every result is finite, or
+    the operation raises NonFiniteError saying "overflow" (float32 input beyond its range is refused)."""
+    a = np.array(values[:3], dtype=np.float64)
+    b = np.array(values[3:], dtype=np.float64)
+    if dtype is np.float32 and (np.abs(np.concatenate([a, b])) > 3.4e38).any():
+        a, b = a / 1e270, b / 1e270  # into float32's range
+    a, b = np.tile(a.astype(dtype), (n, 1)), np.tile(b.astype(dtype), (n, 1))
+    u, v = xw.Vector(a), xw.Vector(b)
+    T = xw.Transform.from_translation(a) @ xw.Transform.from_scaling(np.where(b == 0, 1, b))
+    for op in (lambda: u + v, lambda: u - v, lambda: u.cross(v), lambda: u.dot(v), lambda: u.norm(), lambda: T @ T,
+               lambda: T @ xw.Point(b), lambda: T @ v, lambda: xw.Quaternion.from_wxyz(np.concatenate([a, b[:, :1]], -1)) ** 2):  # fmt: skip
+        try:
+            out = op()
+        except xw.NonFiniteError as exc:
+            assert "overflow" in str(exc)
+            continue
+        except xw.XyzwError:
+            continue  # a documented refusal (a singular scale, a zero quaternion)
+        arr = np.asarray(getattr(out, "matrix", getattr(out, "wxyz", getattr(out, "array", out))))
+        assert np.all(np.isfinite(arr))

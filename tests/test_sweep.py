@@ -179,3 +179,34 @@ MISMATCHED = {
 def test_mismatched_batch_shapes_raise_shape_error(name):
     with pytest.raises(xw.ShapeError, match="broadcast"):
         MISMATCHED[name]()
+
+
+NO_NAN_EXCEPT = {"project"}  # NaN pixels mark points behind the camera
+
+
+@pytest.mark.timeout(60)
+@pytest.mark.parametrize("name", sorted(ENTRY))
+@pytest.mark.parametrize("size", [1, 5, 60_000])
+@pytest.mark.parametrize("value", [np.nan, np.inf, 0.0, 5e-324, 1e-300, 1e300, 1.7e308, -1.7e308],
+                         ids=["nan", "inf", "0", "subnormal", "1e-300", "1e300", "max", "-max"])  # fmt: skip
+def test_batches_of_extreme_input_raise_in_the_contract_and_never_warn(name, size, value):
+    """Non-finite, tiny and huge entries in batches of 1, 5 and 60,000: a documented exception or a finite
+    (NaN-free) answer, and never a NumPy RuntimeWarning (which -W error would turn into an exception)."""
+    import warnings
+
+    fn, base = ENTRY[name]
+    one = _with(base, value) if base.ndim else np.asarray(value, dtype=float)
+    batch = np.broadcast_to(one, (size, *one.shape)).copy()
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", RuntimeWarning)
+        try:
+            out = fn(batch)
+        except (xw.XyzwError, TypeError):
+            return
+    if not np.isfinite(value):
+        pytest.fail(f"{name} accepted a batch holding {value}")
+    if name not in NO_NAN_EXCEPT:
+        for o in _outputs(out):
+            assert not np.isnan(o).any(), f"{name}({value}) returned NaN"
+            if o.dtype.kind == "f":
+                assert np.isfinite(o).all(), f"{name}({value}) returned inf"

@@ -51,6 +51,20 @@ static const compute_t COMPUTES[N_ENTRIES] = {
 /*COMPUTES*/
 };
 
+/* a non-finite result of finite input: xyzw.backend.checks.overflow_error(kernel) raised (called only then) */
+PyObject *xyzw_overflow(int entry) {
+    PyObject *mod = PyImport_ImportModule("xyzw.backend.checks");
+    if (mod == NULL) return NULL;
+    const char *sig = LOOP_SIGNATURES[entry];
+    const char *end = strchr(sig, '|');
+    PyObject *err = PyObject_CallMethod(mod, "overflow_error", "s#", sig, (Py_ssize_t)(end ? end - sig : (ptrdiff_t)strlen(sig)));
+    Py_DECREF(mod);
+    if (err == NULL) return NULL;
+    PyErr_SetObject((PyObject *)Py_TYPE(err), err);
+    Py_DECREF(err);
+    return NULL;
+}
+
 PyObject *xyzw_box(const double *out, int k, const char *flags, int single) {
     if (single) return flags[0] == '1' ? PyBool_FromLong(out[0] != 0.0) : PyFloat_FromDouble(out[0]);
     PyObject *res = PyTuple_New(k);
@@ -329,6 +343,9 @@ static PyObject *fast_try(fast_t *f, PyObject *const *args, Py_ssize_t nargs) {
             if (!any) return NULL; /* the Python method raises, naming the argument */
         }
         k->fn(x, out);
+        double spread = 0.0; /* NaN exactly when an output is inf or NaN: the Python method raises the overflow */
+        for (int j = 0; j < k->n_out; j++) spread += out[j] - out[j];
+        if (spread != 0.0) return NULL;
         PyTypeObject *rt = (PyTypeObject *)c->result;
         PyObject *obj = rt->tp_alloc(rt, 0);
         if (obj == NULL) return NULL;

@@ -32,6 +32,40 @@ LD = np.longdouble
 
 
 # --- independent references in long double -----------------------------------------------------
+
+FINITE_SECTION = """## Finite in, finite out
+
+Every value xyzw makes from finite values is finite, or the operation raises `NonFiniteError`. Input is
+checked at the public edge (NaN and ±inf raise, naming the argument and the batch indices), and an
+overflow on the way raises too, as `overflow: OPERATION (KERNEL) of finite values gives a result beyond
+the floating range at batch index [...]`:
+
+    >>> import xyzw as xw
+    >>> S = xw.Transform.from_scaling
+    >>> S(1e200) @ S(1e200) @ S(1e200)
+    Traceback (most recent call last):
+    ...
+    xyzw.errors.NonFiniteError: overflow: Transform.__matmul__ (affine.compose) of finite values gives a result beyond the floating range
+
+- **What it costs.** The compiled loops carry a non-finite flag as they go and the single-value functions
+  test their few floats, so a finite result costs nothing measurable; only a flagged result is looked at
+  again, to name the indices. The NumPy path without the extension (`XYZW_PURE=1`) adds one pass over
+  the result.
+- **Where a formula avoids the overflow, it is used instead of raising.** `norm()` and `normalized()`
+  scale by the largest component first, so `Vector(1e308, 1e308, 1e308).normalized()` is
+  `(0.577…, 0.577…, 0.577…)` and its norm is 1.73e308; only results that really lie beyond ±1.8e308
+  (float64) or ±3.4e38 (float32) raise, such as `v + v` of that vector.
+- **By design non-finite.** A condition number of +inf (a singular matrix, which raises
+  `SingularMatrixError` instead) and NaN pixels for points behind the camera (`project`) are results,
+  not overflows.
+- **Integers beyond the float range** (`10**400`) raise `NonFiniteError` naming the argument.
+- **Lazy arrays** (JAX under `jit`, Dask) cannot be inspected while they run: there the documented rule
+  stays, and invalid elements come out NaN ([backends](backends.md)).
+- **No NumPy warnings.** No public call emits a `RuntimeWarning`; the sweep of every constructor and
+  converter runs with warnings as errors at batch sizes 1, 5 and 60,000.
+
+"""
+
 def ld_normalize(q):
     q = q.astype(LD)
     return q / np.sqrt(np.sum(q * q, axis=-1, keepdims=True))
@@ -340,6 +374,8 @@ def write(rows, n, ref_check, seconds, path):
     ]
     lines += summary
     lines += [
+        "",
+        *FINITE_SECTION.rstrip("\n").split("\n"),
         "",
         "## Reading the table",
         "",

@@ -16,6 +16,7 @@ __all__ = [
     "NonFiniteError",
     "NotARotationError",
     "PointAtInfinityError",
+    "ResourceLimitError",
     "ShapeError",
     "SingularMatrixError",
     "XyzwError",
@@ -52,6 +53,10 @@ class FrameMismatchError(XyzwError):
 
 class PointAtInfinityError(XyzwError):
     """A homogeneous coordinate with w = 0 was divided by w."""
+
+
+class ResourceLimitError(XyzwError):
+    """A requested size (an image, a batch) whose estimated memory exceeds the limit; refused before allocating."""
 
 
 def format_indices(mask: object, limit: int = 5) -> str:

@@ -14,7 +14,9 @@ from __future__ import annotations
 
 import contextlib
 import os
+import stat
 import sys
+import tempfile
 from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import Any, BinaryIO
@@ -39,17 +41,115 @@ def require_trimesh() -> Any:
     return trimesh
 
 
+TEMP_MARK = ".xyzw-tmp-"  # temporary outputs are named .NAME.RANDOM.xyzw-tmp-PID, beside their target
+
+
 @contextlib.contextmanager
 def atomic_output(path: str | os.PathLike[str]) -> Iterator[Path]:
-    """Yield a temporary path beside ``path``; rename it onto ``path`` only if the block succeeds."""
+    """Yield a new temporary path beside ``path``; move it onto ``path`` only if the block succeeds.
+
+    The file is created with ``O_CREAT | O_EXCL`` under an unpredictable name (``tempfile.mkstemp`` in the
+    target's folder), so a planted file or symlink is never opened. It gets the target's permission bits
+    when the target exists, else those the umask allows; it is flushed to disk, renamed over the target in
+    one step, and the folder is flushed too. Whatever happens, no temporary file is left: on an error or an
+    interrupt it is removed, and temporary files of xyzw processes that were killed (SIGKILL cannot be
+    caught) are removed by the next write into the same folder.
+    """
     dest = Path(path)
-    tmp = dest.with_name(f".{dest.name}.xyzw-tmp-{os.getpid()}")
+    folder = dest.parent
+    if dest.is_dir():
+        raise IsADirectoryError(f"cannot write {str(path)!r}: it is a directory; give a file name")
+    if not folder.is_dir():
+        raise FileNotFoundError(f"cannot write {str(path)!r}: its folder {str(folder)!r} does not exist")
+    remove_stale_temporaries(folder)
     try:
+        fd, name = tempfile.mkstemp(prefix=f".{dest.name}.", suffix=f"{TEMP_MARK}{os.getpid()}", dir=folder)
+    except PermissionError:
+        raise PermissionError(f"cannot write {str(path)!r}: no permission to create files in {str(folder)!r}") from None
+    tmp = Path(name)
+    try:
+        os.chmod(fd if os.chmod in os.supports_fd else tmp, _mode_for(dest))
+        os.close(fd)
         yield tmp
+        with open(tmp, "rb+") as f:  # flushed before the rename: the target is never a file half on disk
+            os.fsync(f.fileno())
         os.replace(tmp, dest)
+        _sync_folder(folder)
     finally:
         with contextlib.suppress(FileNotFoundError):
             tmp.unlink()
+
+
+def _mode_for(dest: Path) -> int:
+    """The permission bits of an existing target, else what the umask leaves of rw-rw-rw-."""
+    try:
+        return stat.S_IMODE(os.stat(dest).st_mode)
+    except FileNotFoundError:
+        return 0o666 & ~_umask()
+
+
+def _umask() -> int:
+    try:  # Linux tells it without changing it (changing it is not thread-safe)
+        with open("/proc/self/status") as f:
+            for line in f:
+                if line.startswith("Umask:"):
+                    return int(line.split()[1], 8)
+    except (OSError, ValueError):
+        pass
+    mask = os.umask(0o022)
+    os.umask(mask)
+    return mask
+
+
+def _sync_folder(folder: Path) -> None:
+    if os.name != "posix":
+        return
+    fd = os.open(folder, os.O_RDONLY)
+    try:
+        os.fsync(fd)
+    finally:
+        os.close(fd)
+
+
+def remove_stale_temporaries(folder: str | os.PathLike[str]) -> list[Path]:
+    """Remove this user's temporary outputs in ``folder`` whose xyzw process is gone (killed by SIGKILL or
+    a power cut); those of live processes and of other users are left alone. Returns what was removed."""
+    removed: list[Path] = []
+    try:
+        names = [n for n in os.listdir(folder) if n.startswith(".") and TEMP_MARK in n]
+    except OSError:
+        return removed
+    for n in names:
+        pid_text = n.rpartition(TEMP_MARK)[2]
+        if not pid_text.isdigit():
+            continue
+        p = Path(folder, n)
+        try:
+            st = os.lstat(p)
+        except OSError:
+            continue
+        if not stat.S_ISREG(st.st_mode) or (hasattr(os, "getuid") and st.st_uid != os.getuid()):
+            continue
+        if not _process_gone(int(pid_text)):
+            continue
+        with contextlib.suppress(OSError):
+            p.unlink()
+            removed.append(p)
+    return removed
+
+
+def _process_gone(pid: int) -> bool:
+    if pid == os.getpid():
+        return False
+    if os.name != "posix":
+        return False  # no cheap, safe liveness test: leave it
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return True
+    except OSError:
+        return False  # alive, another user's
+    return False
 
 
 class Progress:
@@ -235,6 +335,24 @@ class PointWriter:
         self._fh.close()
 
 
+def write_points(path: str | os.PathLike[str], points: Any) -> Path:
+    """Write ``(N, 3)`` points (or ``(N, 6)`` with normals) to ``path`` atomically; the format follows the
+    suffix (``.npy``, ``.csv``, ``.xyz``, ``.txt``)."""
+    p = Path(path)
+    a = np.asarray(points, dtype=np.float64)
+    if a.ndim != 2 or a.shape[1] not in (3, 6):
+        raise FileFormatError(f"`points` must have shape (N, 3) or (N, 6), got {a.shape}")
+    if not np.isfinite(a).all():
+        raise NonFiniteError("`points` contains non-finite values (NaN or inf)")
+    with atomic_output(p) as tmp:
+        w = PointWriter(tmp, a.shape[1], p.suffix.lower())
+        try:
+            w.write(a)
+        finally:
+            w.close()
+    return p
+
+
 def transform_point_file(src: str | os.PathLike[str], dst: str | os.PathLike[str], apply: Callable[[Any], Any], *,
                          chunk: int = 1_000_000, progress: bool | None = None) -> int:  # fmt: skip
     """Stream ``src`` through ``apply(rows) -> rows`` into ``dst`` atomically; returns the row count.
@@ -269,10 +387,14 @@ def count_hint(path: Path, cols: int) -> int:
 # --- meshes ------------------------------------------------------------------------------------
 def read_mesh(path: str | os.PathLike[str]) -> Any:
     """A mesh file as a trimesh object (PLY, OBJ, STL)."""
-    trimesh = require_trimesh()
     p = Path(path)
+    if p.suffix.lower() not in MESH_SUFFIXES:
+        raise FileFormatError(f"{p.name}: a mesh file must end in {', '.join(MESH_SUFFIXES)}, got {p.suffix or 'no suffix'!r}")
+    trimesh = require_trimesh()
     try:
         mesh = trimesh.load(p, force="mesh", process=False)
+    except ImportError:  # trimesh guesses the encoding of text that is not UTF-8 with an optional package
+        raise FileFormatError(f"{p.name}: not a readable {p.suffix} mesh (its text is not UTF-8)") from None
     except Exception as exc:  # trimesh raises many types for malformed files
         raise FileFormatError(f"{p.name}: not a readable {p.suffix} mesh ({type(exc).__name__}: {str(exc)[:120]})") from None
     if not hasattr(mesh, "vertices") or len(mesh.vertices) == 0:

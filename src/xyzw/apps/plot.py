@@ -1,7 +1,10 @@
 """Pictures of transforms with matplotlib (``pip install 'xyzw[plot]'``).
 
 "No-one can be told what the matrix is; you have to see it": every function
-draws into a 3D axes (made if not given) and returns it for further styling.
+draws into the 3D axes ``ax`` when one is given, else into the current figure's
+current 3D axes (making one in the current figure, or a new figure, where there
+is none), sets equal aspect so that angles look like angles, and returns the
+axes for further styling. See docs/plot.md.
 """
 
 from __future__ import annotations
@@ -20,13 +23,24 @@ _RGB = ("tab:red", "tab:green", "tab:blue")
 
 def _axes(ax: Any) -> Any:
     if ax is not None:
+        if getattr(ax, "name", None) != "3d":
+            raise TypeError(f"`ax` must be a 3D axes (fig.add_subplot(projection='3d')), got {type(ax).__name__}")
         return ax
     try:
         import matplotlib.pyplot as plt
     except ImportError:
         raise ImportError("plotting needs matplotlib: pip install 'xyzw[plot]'") from None
-    fig = plt.figure()
+    fig = plt.gcf()  # the current figure (pyplot makes one if there is none)
+    current = fig.axes[-1] if fig.axes else None
+    if current is not None and getattr(current, "name", None) == "3d":
+        return current
     return fig.add_subplot(projection="3d")
+
+
+def _equal(ax: Any) -> Any:
+    """Equal aspect on the 3D axes: a unit is as long on x, y and z (a right angle looks like one)."""
+    ax.set_aspect("equal")
+    return ax
 
 
 def _single(T: Any, name: str) -> Transform:
@@ -50,7 +64,7 @@ def frame(T: Any, ax: Any = None, length: float = 1.0, label: str | None = None,
         ax.quiver(*o, *d, color=color, arrow_length_ratio=0.15, **kwargs)
     if label:
         ax.text(*o, f" {label}")
-    return ax
+    return _equal(ax)
 
 
 def frames(graph: FrameGraph, ax: Any = None, length: float = 1.0) -> Any:
@@ -68,7 +82,7 @@ def frames(graph: FrameGraph, ax: Any = None, length: float = 1.0) -> Any:
                 P = P[(-1,) * len(P.shape)]
             a, b = np.asarray(P.origin.array), np.asarray(T.origin.array)
             ax.plot(*np.stack([a, b]).T, color="0.6", linestyle=":")
-    return ax
+    return _equal(ax)
 
 
 def basis(T: Any, ax: Any = None) -> Any:
@@ -85,7 +99,7 @@ def basis(T: Any, ax: Any = None) -> Any:
     ax.set_xlim(-lim, lim)
     ax.set_ylim(-lim, lim)
     ax.set_zlim(-lim, lim)
-    return ax
+    return _equal(ax)
 
 
 def camera(cam: Camera, proj: Projection, ax: Any = None, far: float | None = None) -> Any:
@@ -107,7 +121,7 @@ def camera(cam: Camera, proj: Projection, ax: Any = None, far: float | None = No
     for i in range(4):
         ax.plot(*np.stack([c[i], c[i + 4]]).T, color="0.3")
     frame(cam.pose, ax, length=float(np.linalg.norm(c[0] - np.asarray(cam.position.array))), label="camera")
-    return ax
+    return _equal(ax)
 
 
 def trajectory(rotations: Rotation, ax: Any = None, vector: Any = (0.0, 0.0, 1.0), **kwargs: Any) -> Any:
@@ -120,4 +134,4 @@ def trajectory(rotations: Rotation, ax: Any = None, vector: Any = (0.0, 0.0, 1.0
     ax.plot(*p.T, **({"color": "tab:purple"} | kwargs))
     ax.scatter(*p[0], color="tab:green")
     ax.scatter(*p[-1], color="tab:red")
-    return ax
+    return _equal(ax)

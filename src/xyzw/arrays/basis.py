@@ -20,8 +20,10 @@ import numpy as np
 
 from xyzw.arrays import linalg
 from xyzw.backend import checks as _checks
+from xyzw.backend.dispatch import call
 from xyzw.backend.values import readonly
 from xyzw.errors import ShapeError
+from xyzw.kernels import mat as _mat
 
 __all__ = ["as_columns", "coordinates_in", "gram_schmidt", "is_linearly_independent", "is_orthonormal"]
 
@@ -57,7 +59,7 @@ def coordinates_in(basis: Any, v: Any) -> Any:
         raise ShapeError(f"`basis` must hold 3 vectors to span 3D space, got {b.shape[-2]}")
     vv = _checks.to_numpy(_checks.float_array(v, "v", (3,)))
     inv = linalg.inverse(np.swapaxes(b, -1, -2), name="basis (as columns)")
-    return readonly(np.einsum("...ij,...j->...i", inv, vv))
+    return call(_mat.matvec3, inv, vv, matrix=(True, False))
 
 
 def is_orthonormal(basis: Any, atol: float | None = None) -> Any:

@@ -24,7 +24,6 @@ from typing import Any
 import numpy as np
 
 from xyzw.backend import checks as _checks
-from xyzw.backend import lift as _lift
 from xyzw.backend.dispatch import Traced, call, traced
 from xyzw.backend.values import packed, readonly
 from xyzw.errors import ShapeError, SingularMatrixError, format_indices
@@ -55,11 +54,9 @@ def _square(m: Any, name: str = "m", sizes: tuple[int, ...] = (2, 3, 4)) -> Any:
 
 
 def _run(kernel: Any, a: Any, n: int, square_out: bool = True) -> Any:
-    comps = _lift.split_matrix(a)
-    res = kernel(comps, n)
     if square_out:
-        return readonly(_lift.join(res, a, (n, n)))
-    return readonly(_lift.join_scalar(res, a))
+        return call(kernel, a, n=n, matrix=(True,), trailing=(n, n))
+    return call(kernel, a, n=n, matrix=(True,), out="scalar")
 
 
 def det(m: Any) -> Any:
@@ -144,6 +141,8 @@ def _inverse_of_one_matrix(m: Any) -> Any:
             if math.isfinite(sum(vals)):
                 out = one.f(*vals)
                 if out[-1] <= _LIMIT[n]:
+                    if not math.isfinite(sum(out[:-1])) and not all(math.isfinite(v) for v in out[:-1]):
+                        raise _checks.overflow_error("mat.inverse")  # a tiny, well-conditioned matrix
                     return packed(out[:-1], (n, n))
     return None
 
@@ -176,6 +175,8 @@ def _checked_batch_inverse(a: Any, name: str) -> Any:
             f"`{name}` is singular to working precision at batch index {format_indices(host_bad)}: cond ≈ {c:.3g} > {limit:.3g}, det = {dv:.6g}"
         )
     if isinstance(inv, np.ndarray):
+        if not _checks.sum_is_finite(inv):  # a tiny, well-conditioned matrix: an inverse beyond the range
+            _checks.raise_if_overflowed("mat.inverse", inv, 2)
         return inv.astype(a.dtype, copy=False)
     return inv
 
@@ -218,7 +219,7 @@ def orthonormalize(m: Any, method: str = "svd") -> Any:
         if method == "svd" and isinstance(a, np.ndarray):
             return readonly((u @ vt).astype(a.dtype, copy=False))
     if method == "gram-schmidt":
-        return readonly(_lift.join(_mat.gram_schmidt3(_lift.split_matrix(a))[0], a, (3, 3)))
+        return call(_mat.gram_schmidt3_q, a, matrix=(True,), trailing=(3, 3))
     # other namespaces: a 2x2 in closed form; a 3x3 by Newton's iteration, differentiable
     # (an SVD's gradient is NaN at repeated singular values, i.e. at every rotation)
     out = call(_mat.polar2, a, matrix=(True,), trailing=(2, 2)) if n == 2 else _polar(a, steps=10, scaled=True)

@@ -61,10 +61,15 @@ def float_array(x: Any, name: str, trailing: tuple[int, ...] = (), *, finite: bo
         return _foreign(x, name, trailing, finite=finite)
     if isinstance(x, str) or x is None:
         raise TypeError(f"`{name}` must be numeric (an array of shape (..., {_tail(trailing)})), got {type(x).__name__}")
+    if isinstance(x, np.ma.MaskedArray):
+        raise TypeError(f"`{name}` is a masked array, whose mask xyzw would ignore; pass `a.filled(...)` or "
+                        f"`a.compressed()` (the values you mean), got {type(x).__name__}")
     try:
         a = np.asarray(x)
     except (ValueError, TypeError) as exc:
         raise TypeError(f"`{name}` must be a numeric array, got {type(x).__name__}: {exc}") from None
+    if a.dtype.kind == "O":  # Python ints beyond the floating range, or things that are not numbers
+        a = object_to_float(a, name)
     kind = a.dtype.kind
     if kind in "biu":
         a = a.astype(np.float64)
@@ -82,10 +87,35 @@ def float_array(x: Any, name: str, trailing: tuple[int, ...] = (), *, finite: bo
         check_finite(a, name, len(trailing))
     if not keep:
         return a
-    if (a is x or a.base is not None) and a.flags.writeable:
-        a = a.copy()
+    if not (a is not x and a.base is None) and not frozen(a):
+        a = a.copy()  # the caller's memory, which the caller (or another view of it) could still write to
     a.flags.writeable = False
     return a
+
+
+def frozen(a: Any) -> bool:
+    """Whether no one can write to ``a``'s memory: read-only all the way down its chain of bases, ending in
+    an array that owns its memory or in ``bytes``. A read-only view of a writeable array is not frozen (the
+    owner can still write), nor is one over another object's buffer (a memoryview, an mmap)."""
+    b: Any = a
+    while isinstance(b, np.ndarray):
+        if b.flags.writeable:
+            return False
+        b = b.base
+    return b is None or isinstance(b, bytes)
+
+
+def object_to_float(a: Any, name: str) -> Any:
+    """An object array of Python numbers as float64: an integer beyond the floating range is
+    :class:`NonFiniteError`, anything that is not a number ``TypeError``, each naming ``name``."""
+    try:
+        return np.asarray(a, dtype=np.float64)
+    except OverflowError:
+        big = next((v for v in a.ravel() if isinstance(v, int) and abs(v) > 1.7976931348623157e308), None)
+        shown = f"an integer of {len(str(abs(big)))} digits" if big is not None else "a number"
+        raise NonFiniteError(f"`{name}` holds {shown}, beyond the float64 range (about ±1.8e308)") from None
+    except (ValueError, TypeError):
+        raise TypeError(f"`{name}` must be numeric, got an array of Python objects ({type(a.flat[0]).__name__})") from None
 
 
 def _tail(trailing: tuple[int, ...]) -> str:
@@ -268,3 +298,55 @@ def shape_tuple(shape: Any, name: str = "shape") -> tuple[int, ...]:
 def result_dtype(*arrays: Any) -> Any:
     """The floating dtype two values combine to (float32 only if all are float32)."""
     return np.result_type(*(a.dtype for a in arrays))
+
+
+_PUBLIC_LAYERS = ("xyzw.types.", "xyzw.arrays.", "xyzw.interop.")
+
+
+def public_operation(default: str) -> str:
+    """The public xyzw function or method the caller is inside (the outermost frame of the types, arrays or
+    interop layers), for an error message; ``default`` where there is none. Read only when raising."""
+    import sys
+
+    name = None
+    f: Any = sys._getframe(1)
+    while f is not None:
+        if f.f_globals.get("__name__", "").startswith(_PUBLIC_LAYERS):
+            name = f.f_code.co_qualname
+        f = f.f_back
+    return name or default
+
+
+def overflow_error(kernel: str, bad: Any = None) -> NonFiniteError:
+    """The error for a non-finite result of finite input: ``bad`` is the batch mask of the offending
+    elements (None for one value)."""
+    short = kernel.removeprefix("xyzw.kernels.")
+    where = "" if bad is None or np.ndim(bad) == 0 else f" at batch index {format_indices(bad)}"
+    return NonFiniteError(
+        f"overflow: {public_operation(short)} ({short}) of finite values gives a result beyond the floating range{where}"
+    )
+
+
+def floats_are_finite(res: Any) -> bool:
+    """Whether one value's result (a float or a tuple of floats) is finite; True for anything else."""
+    if type(res) is float:
+        return res - res == 0.0
+    if type(res) is tuple:
+        try:
+            s = sum(res)
+        except TypeError:
+            return True
+        if type(s) is float and s - s != 0.0:  # NaN or inf somewhere, or a sum that overflowed: look closer
+            return all(math.isfinite(v) for v in res if type(v) is float)
+    return True
+
+
+def raise_if_overflowed(kernel: str, res: Any, n_trailing: int) -> None:
+    """Raise :func:`overflow_error` where the NumPy result ``res`` of finite input is not finite."""
+    with np.errstate(all="ignore"):
+        bad = ~np.isfinite(res)
+    if not bad.any():
+        return
+    if n_trailing:
+        bad = bad.reshape(*res.shape[: res.ndim - n_trailing], -1).any(axis=-1)
+    raise overflow_error(kernel, bad)

@@ -50,7 +50,7 @@ def call(value_call: Any, kernel: Any, arrays: tuple[Any, ...], out: str, traili
         probe = value_call(
             kernel,
             *(np.ones((1, *a.shape[a.ndim - t :]), dtype=np.float64) for a, t in zip(arrays, tails, strict=True)),
-            out=out, trailing=trailing, matrix=matrix, **{**static, **{k: np.ones(1) for k in dyn}},
+            out=out, trailing=trailing, matrix=matrix, finite=False, **{**static, **{k: np.ones(1) for k in dyn}},
         )  # fmt: skip
     out_tail = tuple(probe.shape[1:])
     batch_ind = tuple(f"b{i}" for i in range(len(shape)))
@@ -76,7 +76,7 @@ def call(value_call: Any, kernel: Any, arrays: tuple[Any, ...], out: str, traili
         ins = [s[1] if s[0] == "const" else blocks[s[1]] for s in slots]
         extra = {k: blocks[i] for k, i in dyn_slots.items()}
         with np.errstate(all="ignore"):  # lazy rule: invalid elements come out NaN, silently
-            res = value_call(kernel, *ins, out=out, trailing=trailing, matrix=matrix, **static, **extra)
+            res = value_call(kernel, *ins, out=out, trailing=trailing, matrix=matrix, finite=False, **static, **extra)
         return np.asarray(res, dtype=dtype)
 
     return da.blockwise(

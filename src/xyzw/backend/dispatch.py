@@ -20,6 +20,7 @@ from xyzw.backend.values import (
     readonly,
     wider,
 )
+from xyzw.kernels.num import NONFINITE_OK
 
 _use = {"extension": True}
 
@@ -45,6 +46,26 @@ def apply_traced(t: Any, *values: Any, **kw: Any) -> Any:
         if c is not None and d is not None:
             return t.f(*c, *d)
     return apply(t.sig[0], *values, **kw)
+
+
+def _checked(kernel: Any, res: Any) -> Any:
+    """One value's result of finite input, refused where it overflowed (see :func:`call`)."""
+    if not _checks.floats_are_finite(res) and kernel not in NONFINITE_OK:
+        raise _checks.overflow_error(_name(kernel))
+    return res
+
+
+def _name(kernel: Any) -> str:
+    return _extension.kernel_name(kernel) or str(getattr(kernel, "__name__", "kernel"))
+
+
+def _run_floats(kernel: Any, comps: Any, params: dict[str, Any], traced: bool) -> Any:
+    """The kernel on one value's Python floats, refused where it overflowed (``math`` raises on some)."""
+    try:
+        res = _scalar(kernel, comps, params) if traced else kernel(*comps, **params)
+    except OverflowError:
+        raise _checks.overflow_error(_name(kernel)) from None
+    return _checked(kernel, res)
 
 
 def apply_array(kernel: Any, value: Any, shape: tuple[int, ...]) -> Any:
@@ -81,7 +102,7 @@ def apply(kernel: Any, *values: Any, out: str = "vec", trailing: tuple[int, ...]
         if None in comps:
             comps = None
     if comps is not None and out != "bool" and (not params or not any(_is_array(p) for p in params.values())):
-        res = kernel(*comps, **params)
+        res = _run_floats(kernel, comps, params, False)
         if out == "vec":
             return res
         try:
@@ -92,7 +113,8 @@ def apply(kernel: Any, *values: Any, out: str = "vec", trailing: tuple[int, ...]
 
 
 def call(kernel: Any, *arrays: Any, out: str = "vec", trailing: tuple[int, ...] | None = None,
-         matrix: tuple[bool, ...] | None = None, traced: bool = False, **params: Any) -> Any:  # fmt: skip
+         matrix: tuple[bool, ...] | None = None, traced: bool = False, finite: bool = True,
+         **params: Any) -> Any:  # fmt: skip
     """Run ``kernel`` on the components of ``arrays`` and join the result.
 
     ``out`` is ``"vec"`` (a tuple of components -> ``(..., k)``), ``"scalar"``
@@ -105,7 +127,17 @@ def call(kernel: Any, *arrays: Any, out: str = "vec", trailing: tuple[int, ...] 
     ``traced=True`` runs a single value through the kernel traced into one
     plain-Python function: worth it for long kernels (the 4x4 inverse), not
     for short ones, where looking it up costs more than it saves.
+
+    The inputs are finite (checked at the public edge), so a result that is
+    not is an overflow: it raises :class:`~xyzw.errors.NonFiniteError` naming
+    the operation and the batch indices (the compiled loops report it as they
+    go, at no cost). ``finite=False`` returns it instead (for a caller that
+    judges the result itself), as do kernels marked
+    :func:`~xyzw.kernels.num.nonfinite_ok` and lazy arrays, whose invalid
+    elements come out NaN (docs/backends.md).
     """
+    if finite and kernel in NONFINITE_OK:
+        finite = False
     if out != "bool":
         # one float64 NumPy value: the kernel on Python floats, the result packed straight into a
         # read-only array (an array over an immutable buffer is the cheapest read-only array to make)
@@ -127,7 +159,8 @@ def call(kernel: Any, *arrays: Any, out: str = "vec", trailing: tuple[int, ...] 
         if comps is not None and params and any(_is_array(v) for v in params.values()):
             comps = None
         if comps is not None:
-            res = _scalar(kernel, comps, params) if traced else kernel(*comps, **params)
+            res = _run_floats(kernel, comps, params, traced) if finite else (
+                _scalar(kernel, comps, params) if traced else kernel(*comps, **params))
             try:
                 if out == "scalar":
                     return _NDARRAY((), _F64, _packer(1)(res))
@@ -144,15 +177,23 @@ def call(kernel: Any, *arrays: Any, out: str = "vec", trailing: tuple[int, ...] 
         if flat is not None and flat.n:
             done = _extension.run(kernel, flat, _lift.span_threads(flat.n))
             if done is not None:
-                res, _finite.known, _, single = done
+                res, clean, _, single = done
+                _finite.known = clean
                 res = res.reshape(flat.shape) if single else res.reshape(*flat.shape, res.shape[-1])
+                if finite and not clean:
+                    _checks.raise_if_overflowed(_name(kernel), res, 0 if single else 1)
                 return readonly(_shaped(res.astype(like.dtype, copy=False), trailing))
     if largest >= 2 * _lift.BLOCK:
         flat = _lift.flatten(arrays, params, matrix)
         if flat is not None and flat.n >= 2 * _lift.BLOCK:
-            res_arr = _lift.run_blocked(kernel, flat, out, bool if out == "bool" else like.dtype)
+            with np.errstate(all="ignore"):
+                res_arr = _lift.run_blocked(kernel, flat, out, bool if out == "bool" else like.dtype)
             res_arr = res_arr.reshape(*flat.shape, *res_arr.shape[1:])
-            return res_arr if out == "bool" else readonly(_shaped(res_arr, trailing))
+            if out == "bool":
+                return res_arr
+            if finite:
+                _refuse_overflow(kernel, res_arr, 0 if out == "scalar" else 1)
+            return readonly(_shaped(res_arr, trailing))
     for a in arrays:
         if type(a) is not np.ndarray:
             from xyzw.backend import dask_blocks as _dask
@@ -164,15 +205,23 @@ def call(kernel: Any, *arrays: Any, out: str = "vec", trailing: tuple[int, ...] 
         comps = [_lift.split(a) for a in arrays]
     else:
         comps = [_lift.split_matrix(a) if m else _lift.split(a) for a, m in zip(arrays, matrix, strict=True)]
-    if traced and out != "bool" and all(type(c[0]) is float for c in comps):
-        res = _scalar(kernel, comps, params)
+    on_floats = out != "bool" and all(type(c[0]) is float for c in comps) and not any(_is_array(v) for v in params.values())
+    if on_floats and (traced or finite):
+        res = _run_floats(kernel, comps, params, traced) if finite else _scalar(kernel, comps, params)
     else:
-        res = kernel(*comps, **params)
-    if out == "scalar":
-        return readonly(_lift.join_scalar(res, like))
+        with np.errstate(all="ignore"):  # a NumPy overflow is refused below, not warned about
+            res = kernel(*comps, **params)
     if out == "bool":
         return _lift.join_bool(res, like)
-    return readonly(_lift.join(res, like, trailing))
+    joined = _lift.join_scalar(res, like) if out == "scalar" else _lift.join(res, like, trailing)
+    if finite and type(joined) is np.ndarray:
+        _refuse_overflow(kernel, joined, 0 if out == "scalar" else len(trailing) if trailing is not None else 1)
+    return readonly(joined)
+
+
+def _refuse_overflow(kernel: Any, res: Any, n_trailing: int) -> None:
+    if res.dtype.kind == "f" and not _checks.sum_is_finite(res):
+        _checks.raise_if_overflowed(_name(kernel), res, n_trailing)
 
 
 _finite = threading.local()
@@ -184,7 +233,7 @@ def call_finite(kernel: Any, *arrays: Any, **kwargs: Any) -> tuple[Any, bool | N
     A compiled loop reports it as it goes; other NumPy results take one more pass.
     """
     _finite.known = None
-    res = call(kernel, *arrays, **kwargs)
+    res = call(kernel, *arrays, finite=False, **kwargs)
     known = _finite.known
     if known is not None:
         return res, known
@@ -201,6 +250,10 @@ def call_checking(kernel: Any, *arrays: Any, unchecked: tuple[Any, str, int], **
         out, clean = call_finite(kernel, *arrays, **kwargs)
     if not clean:
         _checks.check_finite(*unchecked)
+        if clean is False and kernel not in NONFINITE_OK:  # finite input: an overflow
+            trailing = kwargs.get("trailing")
+            n = 0 if kwargs.get("out") == "scalar" else len(trailing) if trailing is not None else 1
+            _checks.raise_if_overflowed(_name(kernel), out, n)
     return out
 
 
@@ -230,7 +283,7 @@ class Traced:
         fn = _extension.scalar(_extension.kernel_name(kernel), widths, static, dyn)
         if fn is None:
             fn = python_function(kernel, widths + (1,) * len(dyn), (False,) * len(widths) + (True,) * len(dyn), static, dyn)
-        self.f = _untraced(*self.sig) if fn is None else fn
+        self.f = _untraced(*self.sig) if fn is None else fn  # each refuses an overflow, as call does
         return self.f(*xs)
 
 
@@ -239,8 +292,8 @@ def _untraced(kernel: Any, widths: tuple[int, ...], static: dict[str, Any], dyn:
     cuts = [sum(widths[:i]) for i in range(len(widths) + 1)]
 
     def f(*xs: Any) -> Any:
-        comps = (tuple(xs[cuts[i] : cuts[i + 1]]) for i in range(len(widths)))
-        return kernel(*comps, **static, **dict(zip(dyn, xs[cuts[-1] :], strict=True)))
+        comps = [tuple(xs[cuts[i] : cuts[i + 1]]) for i in range(len(widths))]
+        return _run_floats(kernel, comps, {**static, **dict(zip(dyn, xs[cuts[-1] :], strict=True))}, False)
 
     return f
 

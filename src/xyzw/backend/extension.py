@@ -60,9 +60,24 @@ def source_hash(files: tuple[str, ...]) -> str:
     return h.hexdigest()
 
 
+_YES, _NO = ("1", "true", "yes", "on"), ("", "0", "false", "no", "off")
+
+
+def pure_requested() -> bool:
+    """Whether ``XYZW_PURE`` asks for the NumPy and Python-float paths; a value that is neither yes nor no
+    raises ``ValueError`` naming it (a typo must not silently pick a path)."""
+    raw = os.environ.get("XYZW_PURE", "")
+    value = raw.strip().lower()
+    if value in _YES:
+        return True
+    if value in _NO:
+        return False
+    raise ValueError(f"XYZW_PURE must be 1 (use NumPy and Python floats, not the compiled extension) or 0, got {raw!r}")
+
+
 def _load() -> Any:
     """The extension module, or None (the reason in ``_state["status"]``)."""
-    if os.environ.get("XYZW_PURE", "") not in ("", "0"):
+    if pure_requested():
         _state["status"] = "not used: XYZW_PURE is set"
         return None
     try:

@@ -13,6 +13,9 @@ import math
 from types import SimpleNamespace
 from typing import Any, ClassVar
 
+from xyzw.backend.checks import floats_are_finite, overflow_error
+from xyzw.kernels.num import NONFINITE_OK
+
 _MATH = {"sqrt", "sin", "cos", "tan", "exp", "log", "floor", "ceil", "atan2", "hypot", "copysign", "fabs"}
 
 
@@ -189,6 +192,16 @@ Tracer.xyzw_namespace = NAMESPACE
 _python_functions: dict[Any, Any] = {}
 
 
+def _refuser(kernel: Any) -> Any:
+    name = f"{getattr(kernel, '__module__', '')}.{getattr(kernel, '__qualname__', 'kernel')}"
+
+    def refuse(res: Any) -> None:
+        if res is None or not floats_are_finite(res):
+            raise overflow_error(name)
+
+    return refuse
+
+
 def python_function(
     kernel: Any, widths: tuple[int, ...], bare: tuple[bool, ...], static: dict[str, Any], dyn_names: tuple[str, ...]
 ) -> Any:
@@ -210,8 +223,14 @@ def python_function(
         args = ", ".join(c for comps in names for c in comps)
         body = "".join(f"    {line}\n" for line in prog.lines)
         ret = f"({', '.join(refs)},)" if isinstance(out, tuple) else refs[0]
-        src = f"def f({args}):\n{body}    return {ret}\n"
-        ns: dict[str, Any] = {"math": math}
+        if kernel in NONFINITE_OK:
+            src = f"def f({args}):\n{body}    return {ret}\n"
+        else:  # finite input, so a result that is not finite overflowed: refused (see dispatch.call)
+            total = "_sum(_r)" if isinstance(out, tuple) else "_r"
+            inner = "".join(f"        {line}\n" for line in prog.lines)  # math raises OverflowError for some
+            src = (f"def f({args}):\n    try:\n{inner}    except OverflowError:\n        _refuse(None)\n"
+                   f"    _r = {ret}\n    _s = {total}\n    if _s - _s != 0.0:\n        _refuse(_r)\n    return _r\n")
+        ns: dict[str, Any] = {"math": math, "_sum": sum, "_refuse": _refuser(kernel)}
         exec(compile(src, f"<xyzw kernel {getattr(kernel, '__name__', 'kernel')}>", "exec"), ns)
         fn = ns["f"]
     except Exception:  # not traceable (a boolean output, an unhashable parameter): the caller runs the kernel itself

@@ -121,15 +121,126 @@ def finite_floats(x: Any, n: int) -> tuple[float, ...] | None:
         if x.dtype is not _F64 or x.shape != (n,):
             return None
         c = tuple(x.tolist())
-    elif (t is list or t is tuple) and len(x) == n and all(type(v) is float for v in x):
-        c = tuple(x)
+    elif (t is list or t is tuple) and len(x) == n:
+        if all(type(v) is float for v in x):
+            c = tuple(x)
+        elif all(type(v) is float or type(v) is int for v in x):  # [1, 0, 0, 0]: ints as floats, as NumPy converts them
+            try:
+                c = tuple(float(v) for v in x)
+            except OverflowError:  # an int beyond the float range: the general path names it
+                return None
+        else:
+            return None
     else:
         return None
     s = sum(c)  # finite unless one is NaN or inf (or the sum overflows: the general path takes those)
     return c if s - s == 0.0 else None
 
 
-class Lazy(Frozen):
+class NumpyLike:
+    """What a value shares with NumPy arrays: ``np.asarray(value)``, ``==`` and ``hash``.
+
+    * ``np.asarray(v)`` is :meth:`_numpy` (the type's one unambiguous array), read-only unless a copy is
+      asked for (``np.array(v)``, ``copy=True``), with NumPy 2's ``dtype`` and ``copy`` meanings.
+    * NumPy defers its operators to the value's (``__array_ufunc__ = None``): ``2.0 * v`` is ``v.__rmul__``,
+      never an array made from ``v``.
+    * ``a == b`` compares values of the same type exactly, frame tags included: a ``bool`` for two single
+      values, a boolean array of the broadcast batch shape otherwise (:meth:`_equal_arrays` says what
+      "equal" means: ±q for rotations). ``isclose``/``allclose`` compare within a tolerance.
+    * ``hash(v)`` agrees with ``==`` for single values; a batch is not hashable (``TypeError``).
+    """
+
+    __slots__ = ()
+    __array_ufunc__ = None
+    TRAILING: tuple[int, ...] = ()
+    _TAGS: tuple[str, ...] = ()
+
+    def _compared(self) -> Any:
+        """The array ``(*shape, *TRAILING)`` that ``==`` compares."""
+        raise NotImplementedError
+
+    def _numpy(self) -> Any:
+        """The array ``np.asarray`` gives."""
+        return self._compared()
+
+    def _tag_values(self) -> tuple[Any, ...]:
+        return tuple(getattr(self, n) for n in self._TAGS)
+
+    def __array__(self, dtype: Any = None, copy: bool | None = None) -> Any:
+        a = self._numpy()
+        copied = False
+        if not isinstance(a, np.ndarray):  # another library's array: its values on the host
+            if copy is False:
+                raise ValueError(f"np.asarray of a {type(self).__name__} over {type(a).__module__} arrays copies them to the host; copy=False cannot be honoured")
+            a, copied = np.asarray(_checks.to_numpy(a)), True
+        if dtype is not None and np.dtype(dtype) != a.dtype:
+            if copy is False:
+                raise ValueError(f"np.asarray(..., dtype={np.dtype(dtype)}, copy=False) of a {a.dtype} {type(self).__name__} needs a copy")
+            return a.astype(dtype)
+        return a.copy() if copy and not copied else a
+
+    def __eq__(self, other: object) -> Any:
+        if type(other) is not type(self):
+            return NotImplemented
+        return self._equal(other)
+
+    def __ne__(self, other: object) -> Any:
+        eq = self.__eq__(other)
+        if eq is NotImplemented:
+            return eq
+        return ~eq if isinstance(eq, np.ndarray) else not eq
+
+    def _equal(self, other: Any) -> Any:
+        same_tags = self._tag_values() == other._tag_values()
+        c, d = getattr(self, "_c", None), getattr(other, "_c", None)
+        if c is not None and d is not None:
+            return same_tags and self._equal_floats(c, d)
+        a, b = self._compared(), other._compared()
+        ha, hb = _checks.host(a), _checks.host(b)
+        n = len(self.TRAILING)
+        if ha is None or hb is None:  # traced: the comparison stays in the array library
+            from xyzw.kernels import num
+
+            xp = num.namespace(a, b)
+            eq = xp.all(a == b, axis=tuple(range(-n, 0))) if n else a == b
+            return eq if same_tags else xp.zeros_like(eq)
+        try:
+            eq = self._equal_arrays(ha, hb, n)
+        except ValueError:
+            from xyzw.errors import ShapeError
+
+            raise ShapeError(f"cannot compare batches of shapes {ha.shape[: ha.ndim - n]} and {hb.shape[: hb.ndim - n]}: they do not broadcast") from None
+        if not same_tags:
+            eq = np.zeros_like(eq)
+        if np.ndim(eq) == 0:
+            return bool(eq)
+        return readonly(np.asarray(eq))
+
+    def _equal_floats(self, c: tuple[float, ...], d: tuple[float, ...]) -> bool:
+        """Whether two single values, given as their floats, are equal (as :meth:`_equal_arrays`)."""
+        return c == d
+
+    def _equal_arrays(self, a: Any, b: Any, n: int) -> Any:
+        """Elementwise equality of two NumPy arrays ``(..., *TRAILING)``, reduced over the last ``n`` axes."""
+        eq = a == b
+        return eq.all(axis=tuple(range(-n, 0))) if n else eq
+
+    def _hash_floats(self, floats: tuple[float, ...]) -> tuple[float, ...]:
+        """The floats that :func:`hash` reads (one value's, row-major); equal values give equal floats."""
+        return floats
+
+    def __hash__(self) -> int:
+        c = getattr(self, "_c", None)
+        if c is None:
+            a = _checks.host(self._compared())
+            if a is None or a.ndim != len(self.TRAILING):
+                shape = "a traced value" if a is None else f"a batch of shape {a.shape[: a.ndim - len(self.TRAILING)]}"
+                raise TypeError(f"unhashable {type(self).__name__}: {shape} (only single values are hashable)")
+            c = tuple(a.ravel().tolist())
+        return hash((type(self).__name__, self._hash_floats(tuple(c)), self._tag_values()))
+
+
+class Lazy(NumpyLike, Frozen):
     """A value whose data is an array ``(*shape, *TRAILING)`` or, for one float64 value, a tuple of floats.
 
     A single float64 value keeps its components as Python floats (``_c``) and
@@ -150,6 +261,9 @@ class Lazy(Frozen):
         else:
             _set_lazy_a(self, data)
             _set_lazy_c(self, single_components(data, self.TRAILING))
+
+    def _compared(self) -> Any:
+        return self._data()
 
     def _data(self) -> Any:
         """The array, made from the floats on first use."""
@@ -179,6 +293,23 @@ _set_lazy_a, _set_lazy_c = slot_setters(Lazy, "_a", "_c")
 
 
 
+def close_elements(a: Any, b: Any, atol: float, n_trailing: int, name_a: str, name_b: str) -> Any:
+    """Per element of the broadcast batch: |a − b| ≤ atol in every trailing entry (a bool for two single
+    values); batches that do not broadcast raise :class:`~xyzw.errors.ShapeError` naming both."""
+    ha, hb = _checks.to_numpy(a), _checks.to_numpy(b)
+    try:
+        diff = np.abs(ha - hb) <= atol
+    except ValueError:
+        from xyzw.errors import ShapeError
+
+        raise ShapeError(
+            f"`{name_a}` of batch shape {ha.shape[: ha.ndim - n_trailing]} and `{name_b}` of batch shape "
+            f"{hb.shape[: hb.ndim - n_trailing]} do not broadcast"
+        ) from None
+    out = diff.all(axis=tuple(range(-n_trailing, 0)))
+    return bool(out) if np.ndim(out) == 0 else readonly(np.asarray(out))
+
+
 def join_frames(a: str | None, b: str | None, what: str) -> str | None:
     """The common frame of two tagged values (untagged values take the other's tag)."""
     if a is not None and b is not None and a != b:
@@ -188,7 +319,8 @@ def join_frames(a: str | None, b: str | None, what: str) -> str | None:
 
 def array_repr(name: str, a: Any, extra: str = "") -> str:
     if isinstance(a, np.ndarray):
-        body = np.array2string(a, precision=6, suppress_small=True, separator=", ")
+        # continuation lines under the first row, as NumPy's own repr aligns them
+        body = np.array2string(a, precision=6, suppress_small=True, separator=", ", prefix=f"{name}(")
         if a.dtype != np.float64:
             extra = f", dtype={a.dtype}{extra}"
     else:

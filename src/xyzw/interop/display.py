@@ -25,12 +25,13 @@ def repr_html(value: Any) -> str | None:
     return None if method is None else method()  # type: ignore[no-any-return]
 
 
-def explain(expression: str, latex: bool = False) -> str:
-    """What ``xyzw explain`` prints: the composed matrix, its kind, decomposition, inverse and basis."""
+def explain(expression: str, latex: bool = False, *, degrees: bool = False, radians: bool = False) -> str:
+    """What ``xyzw explain`` prints: the composed matrix, its kind, decomposition, inverse and basis
+    (``degrees`` and ``radians`` as in :func:`xyzw.expr.parse`)."""
     from xyzw.interop.expr import parse
     from xyzw.types.transform import TransformKind as K
 
-    T = parse(expression)
+    T = parse(expression, degrees=degrees, radians=radians)
     rules = {
         K.IDENTITY: "the identity is its own inverse",
         K.TRANSLATION: "rule 2: negate the translation",

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from xyzw.kernels import mat, num
+from xyzw.kernels import mat, num, quat
 
 M4 = tuple[Any, ...]
 V3 = tuple[Any, Any, Any]
@@ -62,6 +62,44 @@ def rotation_z(theta: Any) -> tuple[Any, ...]:
     """Rz(θ) = [[c,−s,0],[s,c,0],[0,0,1]]."""
     c, s = num.cos(theta), num.sin(theta)
     return (c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0)
+
+
+def from_quaternion(q: tuple[Any, ...]) -> M4:
+    """[R(q) 0; 0 1] from a unit quaternion (wxyz), in one pass."""
+    return build(quat.to_matrix(q), (0.0, 0.0, 0.0))
+
+
+def from_trs(t: V3, q: tuple[Any, ...], s: V3) -> M4:
+    """T(t) · R(q) · S(s) = [R diag(s) t; 0 1]: column j of R scaled by s_j."""
+    r = quat.to_matrix(q)
+    lin = (r[0] * s[0], r[1] * s[1], r[2] * s[2], r[3] * s[0], r[4] * s[1], r[5] * s[2], r[6] * s[0], r[7] * s[1], r[8] * s[2])
+    return build(lin, t)
+
+
+def from_linear(lin: tuple[Any, ...]) -> M4:
+    """[L 0; 0 1] from a row-major 3x3 L (a rotation matrix, an orthonormalised linear part)."""
+    return build(lin, (0.0, 0.0, 0.0))
+
+
+def from_linear_translation(lin: tuple[Any, ...], t: V3) -> M4:
+    """[L t; 0 1]: :func:`build` as a kernel of two inputs."""
+    return build(lin, t)
+
+
+def elementary_rotation(theta: tuple[Any], axis: int) -> M4:
+    """Rx, Ry or Rz (``axis`` 0, 1, 2) of a one-component input θ, as a 4x4."""
+    lin = rotation_x(theta[0]) if axis == 0 else rotation_y(theta[0]) if axis == 1 else rotation_z(theta[0])
+    return build(lin, (0.0, 0.0, 0.0))
+
+
+def shear(c: tuple[Any, ...]) -> M4:
+    """x' = x + xy·y + xz·z, y' = y + yx·x + yz·z, z' = z + zx·x + zy·y from c = (xy, xz, yx, yz, zx, zy)."""
+    return build((1.0, c[0], c[1], c[2], 1.0, c[3], c[4], c[5], 1.0), (0.0, 0.0, 0.0))
+
+
+def from_basis(x: V3, y: V3, z: V3, origin: V3) -> M4:
+    """The matrix whose columns are the images x, y, z of i, j, k and whose translation is ``origin``."""
+    return build((x[0], y[0], z[0], x[1], y[1], z[1], x[2], y[2], z[2]), origin)
 
 
 def compose(a: M4, b: M4) -> M4:
@@ -168,6 +206,7 @@ def decompose(m: M4) -> tuple[Any, ...]:
     return (*t, *q, *scale, *shear)
 
 
+@num.nonfinite_ok
 def kind_measures(lin: tuple[Any, ...]) -> tuple[Any, ...]:
     """What decides the kind of one affine matrix beyond its translation (``xyzw.transform._kind_of_one``),
     from its row-major linear part L scaled to a largest entry of 1 (as ``xyzw.linalg.classify_array``

@@ -62,6 +62,10 @@ def entries() -> list[Entry]:
         _e("kernels.quat.from_matrix_checked", 9, dyn=("tol",)),
         _e("kernels.quat.from_two_vectors", 3, 3, dyn=("tol",)),
         _e("kernels.quat.from_axis_angle", 3, dyn=("theta",)),
+        _e("kernels.quat.from_any_axis_angle", 3, dyn=("theta",)),
+        _e("kernels.quat.to_axis_angle_packed", 4),
+        *(_e("kernels.quat.about_axis", 1, axis=axis) for axis in range(3)),
+        _e("kernels.vec.lerp_angles", 3, 3, dyn=("t",)),
         # every Euler sequence, intrinsic and extrinsic
         *(
             e
@@ -97,6 +101,15 @@ def entries() -> list[Entry]:
             for k in ("inverse_orthogonal", "inverse_similarity", "inverse_translation", "inverse_scale", "normal_matrix")
         ),
         _e("kernels.affine.translation", 3),
+        _e("kernels.affine.scaling", 3),
+        _e("kernels.affine.from_linear", 9),
+        _e("kernels.affine.from_quaternion", 4),
+        _e("kernels.affine.from_trs", 3, 4, 3),
+        _e("kernels.affine.from_linear_translation", 9, 3),
+        *(_e("kernels.affine.elementary_rotation", 1, axis=axis) for axis in range(3)),
+        _e("kernels.affine.shear", 6),
+        _e("kernels.affine.from_basis", 3, 3, 3, 3),
+        _e("kernels.affine.decompose", 16),
         _e("kernels.affine.kind_measures", 9),
         _e("kernels.affine.from_inverse_linear", 9, 3),
         # camera and projection

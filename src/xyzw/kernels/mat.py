@@ -86,6 +86,7 @@ def inverse_with_det(m: M, n: int) -> M:
     return (*inv, d)
 
 
+@num.nonfinite_ok
 def inverse_checked(m: M, n: int) -> M:
     """Entries of M⁻¹, then det M and the 1-norm condition number ‖A‖₁‖A⁻¹‖₁, from one pass.
 
@@ -185,6 +186,11 @@ def gram_schmidt3(m: M) -> tuple[M, M]:
     return q, u
 
 
+def gram_schmidt3_q(m: M) -> M:
+    """The orthonormal factor Q of :func:`gram_schmidt3` alone (the dispatch's form)."""
+    return gram_schmidt3(m)[0]
+
+
 def _dot(a: tuple[Any, ...], b: tuple[Any, ...]) -> Any:
     return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 
@@ -219,6 +225,7 @@ def matmul4(a: Any, b: Any) -> Any:
     return matmul(a, b, 4)
 
 
+@num.nonfinite_ok
 def inverse_and_condition(m: Any, n: int) -> Any:
     """The entries of M⁻¹ (no −0.0 from the cofactor signs), then the condition number (:func:`inverse_checked`)."""
     vals = inverse_checked(m, n)

@@ -71,6 +71,17 @@ def _is_sympy(x: Any) -> bool:
     return isinstance(x, _sympy_basic)
 
 
+NONFINITE_OK: set[Any] = set()
+
+
+def nonfinite_ok(kernel: Any) -> Any:
+    """Mark a kernel whose result may be non-finite for finite input by design (an infinite condition
+    number, NaN pixels behind a camera): its callers judge it. Every other kernel's non-finite result of
+    finite input is an overflow, which the dispatch raises as one (docs/precision.md)."""
+    NONFINITE_OK.add(kernel)
+    return kernel
+
+
 def namespace(*xs: Any) -> Any:
     """The module whose functions apply to ``xs``: ``math``-like, numpy, sympy or array API."""
     for x in xs:

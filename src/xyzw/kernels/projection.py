@@ -47,6 +47,7 @@ def orthographic(left: Any, right: Any, bottom: Any, top: Any, near: Any, far: A
     )  # fmt: skip
 
 
+@num.nonfinite_ok
 def project_point(m: M4, p: Any, size: Any) -> tuple[Any, Any, Any, Any]:
     """Clip matrix M = P·V applied to (p, 1), divided by w and mapped to pixels:
     (x_px, y_px, z_ndc, w) for an image of ``size`` = (width, height). Points with

@@ -182,6 +182,7 @@ def from_matrix(m: tuple[Any, ...]) -> Q:
     return normalize(q)  # type: ignore[arg-type]
 
 
+@num.nonfinite_ok
 def from_matrix_checked(m: tuple[Any, ...], tol: Any) -> Q:
     """:func:`from_matrix` where det M > 0 and max |MᵀM − I| ≤ tol; NaN elsewhere.
 
@@ -214,6 +215,17 @@ def from_axis_angle(axis: V, theta: Any) -> Q:
     h = theta / 2
     s = num.sin(h)
     return (num.cos(h), axis[0] * s, axis[1] * s, axis[2] * s)
+
+
+def from_any_axis_angle(axis: V, theta: Any) -> Q:
+    """The unit quaternion of the rotation by θ about a non-zero ``axis`` of any length."""
+    return normalize(from_axis_angle(_vec.normalize(axis), theta))
+
+
+def to_axis_angle_packed(q: Q) -> tuple[Any, Any, Any, Any]:
+    """(n̂ₓ, n̂ᵧ, n̂_z, θ) of :func:`to_axis_angle` as one tuple (the dispatch's form)."""
+    axis, theta = to_axis_angle(q)
+    return (axis[0], axis[1], axis[2], theta)
 
 
 def to_axis_angle(q: Q) -> tuple[V, Any]:
@@ -334,6 +346,11 @@ def elementary(axis: int, theta: Any) -> Q:
     h = theta / 2
     c, s = num.cos(h), num.sin(h)
     return (c, s, 0.0, 0.0) if axis == 0 else (c, 0.0, s, 0.0) if axis == 1 else (c, 0.0, 0.0, s)
+
+
+def about_axis(theta: tuple[Any], axis: int) -> Q:
+    """:func:`elementary` of a one-component input θ (the dispatch's form)."""
+    return elementary(axis, theta[0])
 
 
 def from_euler(a0: Any, a1: Any, a2: Any, axes: tuple[int, int, int], intrinsic: bool) -> Q:

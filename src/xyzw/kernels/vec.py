@@ -85,6 +85,15 @@ def lerp(a: V, b: V, t: Any) -> V:
     return (a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]), a[2] + t * (b[2] - a[2]))
 
 
+def lerp_angles(a: V, b: V, t: Any) -> V:
+    """Three angles each along its shortest arc: a + t · wrap(b − a), wrap into (−π, π]."""
+    return (
+        a[0] + t * num.wrap_angle(b[0] - a[0]),
+        a[1] + t * num.wrap_angle(b[1] - a[1]),
+        a[2] + t * num.wrap_angle(b[2] - a[2]),
+    )
+
+
 def distance(a: Any, b: Any) -> Any:
     """‖a − b‖."""
     return norm(sub(a, b))

@@ -195,7 +195,10 @@ class Camera(Frozen):
 
     def __repr__(self) -> str:
         pos, fwd = _checks.to_numpy(self.position.array), _checks.to_numpy(self.forward.array)
-        return f"Camera(position={pos.tolist()}, forward={fwd.round(6).tolist()}, looks along {self.forward_axis})"
+        def fmt(v: Any) -> str:  # rounded as NumPy prints: no 3.999999999999999
+            return np.array2string(np.asarray(v, dtype=float) + 0.0, precision=6, suppress_small=True, separator=", ")
+
+        return f"Camera(position={fmt(pos)}, forward={fmt(fwd)}, looks along {self.forward_axis})"
 
     def ray(self, pixels: Any, projection: Projection, viewport: Viewport) -> tuple[Any, Any]:
         """World-space rays through ``pixels`` ``(..., 2)``: (origins on the near plane, unit directions)."""

@@ -24,13 +24,13 @@ import numpy as np
 
 from xyzw.arrays import format as _format
 from xyzw.backend import checks as _checks
-from xyzw.backend import lift as _lift
 from xyzw.backend.dispatch import call
 from xyzw.backend.pytree import pytree
 from xyzw.backend.values import Lazy, array_repr, finite_floats, readonly, slot_setters
 from xyzw.errors import ShapeError
 from xyzw.kernels import num
 from xyzw.kernels import quat as _q
+from xyzw.kernels import vec as _vec
 from xyzw.types import rotation as _rotation_module
 from xyzw.types.rotation import (  # noqa: F401 - lock_tolerance, parse_seq and parse_frame are xw.euler's too
     FRAMES,
@@ -42,44 +42,69 @@ from xyzw.types.rotation import (  # noqa: F401 - lock_tolerance, parse_seq and 
 )
 
 
-@pytree(leaves=("angles",), static=("seq", "frame", "_axes"))
+@pytree(leaves=("_arr",), static=("seq", "frame", "_axes", "degrees"))
 class Euler(Lazy):
     """A batch of Euler-angle triples with their sequence and frame.
 
     Invariant: ``angles.shape == (*shape, 3)``; ``seq`` upper-case. One
     float64 triple keeps its angles as Python floats (the scalar path).
+    The angles are stored in radians; ``degrees=True`` (an explicit keyword, as in scipy) takes and
+    gives ``angles`` in degrees, ``a_deg = a_rad · 180/π``, and every other method is unchanged.
     """
 
-    __slots__ = ("_axes", "frame", "seq")
+    __slots__ = ("_axes", "degrees", "frame", "seq")
+    _TAGS = ("seq", "frame", "degrees")  # == compares the angles of one convention
     seq: str
     frame: str
     _axes: tuple[int, int, int]
+    degrees: bool
     TRAILING = (3,)
 
-    def __init__(self, angles: Any, seq: str, *, frame: str) -> None:
+    def __init__(self, angles: Any, seq: str, *, frame: str, degrees: bool = False) -> None:
         s, axes = parse_seq(seq)
         f = parse_frame(frame)
         c = finite_floats(angles, 3)
         _set_seq(self, s)
         _set_frame(self, f)
         _set_axes(self, axes)
+        _set_degrees(self, _flag(degrees, "degrees"))
+        if degrees:
+            self._store(_to_radians(angles))
+            return
         # one finite float64 triple: its floats (the array is made when asked for)
         self._store(c if c is not None else _checks.float_array(angles, "angles", (3,)))
 
     @classmethod
-    def _trusted(cls, angles: Any, seq: str, frame: str) -> Euler:
+    def _trusted(cls, angles: Any, seq: str, frame: str, degrees: bool = False) -> Euler:
         obj = object.__new__(cls)
         s, axes = parse_seq(seq)
-        obj._store(readonly(angles))
+        obj._store(angles if type(angles) is tuple else readonly(angles))
         _set_seq(obj, s)
         _set_frame(obj, frame)
         _set_axes(obj, axes)
+        _set_degrees(obj, degrees)
         return obj
 
     @property
     def angles(self) -> Any:
-        """The angles ``(*shape, 3)`` in radians (read-only)."""
+        """The angles ``(*shape, 3)``, in radians, or in degrees for an Euler made with ``degrees=True`` (read-only)."""
+        a = self._data()
+        return readonly(a * (180.0 / np.pi)) if self.degrees else a
+
+    @property
+    def _arr(self) -> Any:
         return self._data()
+
+    def _numpy(self) -> Any:
+        return self.angles
+
+    def in_degrees(self) -> Euler:
+        """The same angles, given and taken in degrees (``angles`` then reads in degrees)."""
+        return Euler._trusted(self._c if self._c is not None else self._data(), self.seq, self.frame, True)
+
+    def in_radians(self) -> Euler:
+        """The same angles, given and taken in radians."""
+        return Euler._trusted(self._c if self._c is not None else self._data(), self.seq, self.frame, False)
 
     @classmethod
     def heading_pitch_bank(cls, heading: Any, pitch: Any, bank: Any) -> Euler:
@@ -100,7 +125,7 @@ class Euler(Lazy):
     def _repr_latex_(self) -> str | None:
         if self.shape != ():
             return None
-        a = np.degrees(np.asarray(self.angles, dtype=float))
+        a = np.degrees(np.asarray(self._data(), dtype=float))
         names = ", ".join(f"\theta_{{{ax}}} = {_format.fmt(v, 6)}^\\circ" for ax, v in zip(self.seq, a, strict=True))
         return f"$$\text{{{self.frame} {self.seq}}}: {names}$$"
 
@@ -108,14 +133,15 @@ class Euler(Lazy):
         return _format.html_batch("Euler", self.shape, self.angles)
 
     def __repr__(self) -> str:
-        return array_repr("Euler", self.angles, f", seq={self.seq!r}, frame={self.frame!r}")
+        unit = ", degrees=True" if self.degrees else ""
+        return array_repr("Euler", self.angles, f", seq={self.seq!r}, frame={self.frame!r}{unit}")
 
     def __getitem__(self, index: Any) -> Euler:
         if not self.shape:
             raise IndexError("a single Euler triple (batch shape ()) cannot be indexed")
         if not isinstance(index, tuple):
             index = (index,)
-        return Euler._trusted(self.angles[(*index, Ellipsis, slice(None))], self.seq, self.frame)
+        return Euler._trusted(self._data()[(*index, Ellipsis, slice(None))], self.seq, self.frame, self.degrees)
 
     def to_rotation(self) -> Rotation:
         """The rotation these angles describe (see the module docstring for the equations)."""
@@ -127,27 +153,28 @@ class Euler(Lazy):
 
     def to_matrix(self) -> Any:
         """The rotation matrices ``(..., 3, 3)`` (one pass: angles → quaternion → matrix)."""
-        return call(_q.euler_to_matrix, self.angles, axes=self._axes, intrinsic=self.frame == "intrinsic", trailing=(3, 3))
+        return call(_q.euler_to_matrix, self._data(), axes=self._axes, intrinsic=self.frame == "intrinsic", trailing=(3, 3))
 
     @classmethod
-    def from_rotation(cls, rotation: Rotation, seq: str, *, frame: str) -> Euler:
+    def from_rotation(cls, rotation: Rotation, seq: str, *, frame: str, degrees: bool = False) -> Euler:
         """Angles in canonical ranges that reproduce ``rotation``.
 
         First and third angles in (−π, π]; the middle in [−π/2, π/2] for
         Tait–Bryan sequences and [0, π] for proper Euler ones. At gimbal lock
         all of the coupled turn goes to the first angle and the third is 0.
         Extracted with atan2 straight from the quaternion (never asin/acos).
+        ``degrees=True`` gives an Euler whose ``angles`` read in degrees.
         """
         s, axes = parse_seq(seq)
         f = parse_frame(frame)
         if not isinstance(rotation, Rotation):
             raise TypeError(f"`rotation` must be an xyzw.Rotation, got {type(rotation).__name__}")
         angles = call(_q.to_euler_angles, rotation.wxyz, axes=axes, intrinsic=f == "intrinsic", lock_tol=lock_tolerance(rotation.dtype))
-        return cls._trusted(angles, s, f)
+        return cls._trusted(angles, s, f, _flag(degrees, "degrees"))
 
     def canonical(self) -> Euler:
         """The same rotation with angles in canonical ranges and the gimbal-lock rule applied."""
-        return Euler.from_rotation(self.to_rotation(), self.seq, frame=self.frame)
+        return Euler.from_rotation(self.to_rotation(), self.seq, frame=self.frame, degrees=self.degrees)
 
     def gimbal_locked(self, atol: float | None = None) -> Any:
         """Per element: the middle angle is within ``atol`` of ±π/2 (Tait–Bryan) or 0, π (proper).
@@ -155,8 +182,8 @@ class Euler(Lazy):
         ``atol`` defaults to :func:`lock_tolerance` of the dtype, the band in
         which :meth:`from_rotation` applies the gimbal-lock rule. No warning is emitted.
         """
-        tol = lock_tolerance(self.angles.dtype) if atol is None else float(atol)
-        mid = self.angles[..., 1]
+        tol = lock_tolerance(self.dtype) if atol is None else float(atol)
+        mid = self._data()[..., 1]
         shifted = mid + np.pi / 2 if self.proper else mid
         # the distance of the middle angle from the lock values: |(shifted mod π) − π/2|
         locked = num.abs(shifted - np.pi * num.floor(shifted / np.pi) - np.pi / 2) <= tol
@@ -168,12 +195,7 @@ class Euler(Lazy):
             raise ValueError(f"cannot lerp Euler angles of different conventions: {self.seq}/{self.frame} and {other.seq}/{other.frame}")
         tt = _checks.float_array(t, "t")
         tv = float(tt) if isinstance(tt, np.ndarray) and tt.ndim == 0 else tt
-
-        def k(a: Any, b: Any, t: Any) -> Any:
-            return tuple(x + t * num.wrap_angle(y - x) for x, y in zip(a, b, strict=True))
-
-        comps = k(_lift.split(self.angles), _lift.split(other.angles), tv)
-        return Euler._trusted(_lift.join(comps, self.angles), self.seq, self.frame)
+        return Euler._trusted(call(_vec.lerp_angles, self._data(), other._data(), t=tv), self.seq, self.frame, self.degrees)
 
     def allclose(self, other: Euler, atol: float | None = None) -> bool:
         """True when the rotations agree within ``atol`` radians (angles may differ by aliasing)."""
@@ -201,11 +223,24 @@ def wrap_angle(theta: Any) -> Any:
     return readonly(num.wrap_angle(a))
 
 
-_set_seq, _set_frame, _set_axes = slot_setters(Euler, "seq", "frame", "_axes")
+_set_seq, _set_frame, _set_axes, _set_degrees = slot_setters(Euler, "seq", "frame", "_axes", "degrees")
 
 
-def _rotation_as_euler(rotation: Rotation, seq: str, frame: str) -> Euler:
-    return Euler.from_rotation(rotation, seq, frame=frame)
+def _flag(value: Any, name: str) -> bool:
+    if not isinstance(value, (bool, np.bool_)):
+        raise TypeError(f"`{name}` must be True or False, got {value!r}")
+    return bool(value)
+
+
+def _to_radians(angles: Any) -> Any:
+    """Angles given in degrees, as radians: a_rad = a_deg · π/180 (as ``np.radians``)."""
+    a = _checks.float_array(angles, "angles", (3,), keep=False)
+    return readonly(a * (np.pi / 180.0))
+
+
+def _rotation_as_euler(rotation: Rotation, seq: str, frame: str, degrees: bool = False) -> Euler:
+    return Euler.from_rotation(rotation, seq, frame=frame, degrees=degrees)
 
 
 _rotation_module._ABOVE["as_euler"] = _rotation_as_euler  # Rotation.as_euler
+_rotation_module._ABOVE["euler"] = Euler  # Rotation.from_euler(..., degrees=True)

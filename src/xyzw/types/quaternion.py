@@ -20,7 +20,7 @@ from xyzw.arrays import format as _format
 from xyzw.backend import checks as _checks
 from xyzw.backend.dispatch import call
 from xyzw.backend.pytree import pytree
-from xyzw.backend.values import Frozen, array_repr, readonly
+from xyzw.backend.values import Frozen, NumpyLike, array_repr, readonly
 from xyzw.errors import DegenerateInputError, format_indices
 from xyzw.kernels import quat as _q
 from xyzw.types import rotation as _rotation_module
@@ -29,11 +29,28 @@ from xyzw.types.vector import Point, Vector, _components_to_array
 
 
 @pytree(leaves=("wxyz",), static=())
-class Quaternion(Frozen):
-    """A batch of quaternions ``wxyz`` (any norm). Invariant: ``wxyz.shape == (*shape, 4)``."""
+class Quaternion(NumpyLike, Frozen):
+    """A batch of quaternions ``wxyz`` (any norm). Invariant: ``wxyz.shape == (*shape, 4)``.
+
+    ``==`` compares components exactly (q and −q differ as quaternions; as rotations they are equal).
+    ``np.asarray(q)`` is refused: the order of the components is a convention, so it is named,
+    ``q.wxyz`` or ``q.xyzw``.
+    """
 
     __slots__ = ("wxyz",)
     wxyz: Any
+    TRAILING = (4,)
+
+    def _compared(self) -> Any:
+        return self.wxyz
+
+    def _numpy(self) -> Any:
+        raise TypeError("np.asarray(Quaternion) would have to pick a component order: use q.wxyz or q.xyzw")
+
+    @property
+    def xyzw(self) -> Any:
+        """The components ``(*shape, 4)`` in (x, y, z, w) order (read-only)."""
+        return call(_q.to_xyzw, self.wxyz)
 
     def __init__(self, w: Any, x: Any, y: Any, z: Any) -> None:
         self._init(wxyz=_components_to_array((w, x, y, z), "quaternion", 4))

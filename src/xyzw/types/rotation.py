@@ -18,7 +18,6 @@ from xyzw.arrays import format as _format
 from xyzw.arrays import linalg
 from xyzw.backend import checks as _checks
 from xyzw.backend import extension as _x
-from xyzw.backend import lift as _lift
 from xyzw.backend.dispatch import Traced, apply, apply_array, call, call_checking, call_finite, traced
 from xyzw.backend.pytree import pytree
 from xyzw.backend.values import Lazy, array_repr, finite_floats, packed, readonly, slot_setters, wider
@@ -39,7 +38,12 @@ _TO_MATRIX = traced(_q.to_matrix, (4,))
 
 def _quat(q: Any, name: str) -> Any:
     if isinstance(q, (list, tuple)) and len(q) == 4 and all(np.ndim(c) == 0 for c in q):
-        q = np.asarray(q, dtype=float)
+        try:
+            q = np.asarray(q, dtype=float)
+        except OverflowError:
+            q = _checks.object_to_float(np.asarray(q, dtype=object), name)
+        except (TypeError, ValueError):
+            pass  # float_array says what it is
     a = _checks.float_array(q, name, (4,), keep=False, finite=False)
     if not isinstance(a, np.ndarray):
         _checks.check_finite(a, name, 1)
@@ -150,6 +154,35 @@ class Rotation(Lazy):
     TRAILING = (4,)
     to: str | None
     frm: str | None
+
+    # == compares rotations: q and −q are the same rotation
+    def _equal_floats(self, c: tuple[float, ...], d: tuple[float, ...]) -> bool:
+        return c == d or c == (-d[0], -d[1], -d[2], -d[3])
+
+    def _equal_arrays(self, a: Any, b: Any, n: int) -> Any:
+        return ((a == b).all(axis=-1)) | ((a == -b).all(axis=-1))
+
+    def _hash_floats(self, floats: tuple[float, ...]) -> tuple[float, ...]:
+        # the sign that makes the first non-zero component positive: q and −q hash alike
+        first = next((v for v in floats if v != 0.0), 1.0)
+        return floats if first > 0 else tuple(-v for v in floats)
+
+    def _numpy(self) -> Any:
+        # the rotation matrix: the one array of a rotation that no convention can misread (the quaternion
+        # comes in two orders: as_quat_wxyz, as_quat_xyzw)
+        return self.as_matrix()
+
+    def __mul__(self, other: Any) -> Any:
+        raise TypeError(
+            f"Rotation * {type(other).__name__}: xyzw composes and applies rotations with `@`, as matrices do: "
+            "`r1 @ r2` applies r2 first, `r @ v` rotates a vector (docs/interop.md)"
+        )
+
+    def __rmul__(self, other: Any) -> Any:
+        raise TypeError(
+            f"{type(other).__name__} * Rotation: xyzw composes and applies rotations with `@` (docs/interop.md); "
+            "a rotation cannot be scaled (for a fraction of it, use r ** t)"
+        )
 
     def __init__(self, *args: Any, **kwargs: Any) -> None:
         raise TypeError(
@@ -263,14 +296,8 @@ class Rotation(Lazy):
         _nonzero(ax, "`axis` must be non-zero (zero at batch index {})")
         th = _checks.float_array(angle, "angle")
         _checks.broadcast_batch(axis=tuple(ax.shape[:-1]), angle=tuple(th.shape))
-        from xyzw.kernels import vec as _v
-
-        def k(a: Any, t: Any) -> Any:
-            return _q.normalize(_q.from_axis_angle(_v.normalize(a), t))
-
-        comps = _lift.split(ax)
         tt = float(th) if isinstance(th, np.ndarray) and th.ndim == 0 else th
-        return cls._trusted(_lift.join(k(comps, tt), wider(ax, th)))
+        return cls._trusted(call(_q.from_any_axis_angle, ax, theta=tt))
 
     @classmethod
     def from_rotvec(cls, rotvec: Any) -> Rotation:
@@ -282,8 +309,11 @@ class Rotation(Lazy):
         return cls._trusted(call(_q.from_rotvec, v))
 
     @classmethod
-    def from_euler(cls, angles: Any, seq: str, *, frame: str) -> Rotation:
-        """From Euler angles; see :class:`xyzw.Euler` for ``seq`` and ``frame``."""
+    def from_euler(cls, angles: Any, seq: str, *, frame: str, degrees: bool = False) -> Rotation:
+        """From Euler angles; see :class:`xyzw.Euler` for ``seq`` and ``frame``. ``degrees=True`` reads the
+        angles in degrees (a_rad = a_deg · π/180); radians are the default."""
+        if degrees is not False:
+            return _ABOVE["euler"](angles, seq, frame=frame, degrees=degrees).to_rotation()  # type: ignore[no-any-return]
         if type(angles) is _NDARRAY and angles.shape == (3,) and angles.dtype is _F64:
             # one float64 triple of a convention seen before (as given): its floats through the kernel
             one = _EULER_ONE.get((seq, frame)) if type(seq) is str and type(frame) is str else None
@@ -344,12 +374,7 @@ class Rotation(Lazy):
     @classmethod
     def _elementary(cls, axis: int, theta: Any) -> Rotation:
         th = _checks.float_array(theta, "theta")
-        tt = float(th) if isinstance(th, np.ndarray) and th.ndim == 0 else th
-        return cls._trusted(
-            _lift.join(_q.elementary(axis, tt), th, (4,))
-            if not isinstance(tt, float)
-            else np.array(_q.elementary(axis, tt), dtype=th.dtype)
-        )
+        return cls._trusted(call(_q.about_axis, th[..., None], axis=axis))
 
     # --- conversions ------------------------------------------------------------
     def as_quat_wxyz(self, canonical: bool = False) -> Any:
@@ -377,17 +402,38 @@ class Rotation(Lazy):
 
     def as_axis_angle(self) -> tuple[Any, Any]:
         """``(axis (..., 3), angle (...))`` with angle in [0, π]; the identity has axis (1, 0, 0)."""
-        comps = _lift.split(self.wxyz)
-        axis, theta = _q.to_axis_angle(comps)
-        return readonly(_lift.join(axis, self.wxyz)), readonly(_lift.join_scalar(theta, self.wxyz))
+        packed_ = call(_q.to_axis_angle_packed, self.wxyz)
+        return readonly(packed_[..., :3]), readonly(packed_[..., 3])
 
     def as_rotvec(self) -> Any:
         """Rotation vectors θ n̂ with θ in [0, π] (at θ = π the canonical quaternion decides the sign)."""
         return call(_q.to_rotvec, self.wxyz)
 
-    def as_euler(self, seq: str, *, frame: str) -> Euler:
-        """Euler angles in canonical ranges (see :meth:`xyzw.Euler.from_rotation`)."""
-        return _ABOVE["as_euler"](self, seq, frame)  # type: ignore[no-any-return]
+    @classmethod
+    def from_scipy(cls, rotation: Any) -> Rotation:
+        """From a ``scipy.spatial.transform.Rotation`` (its quaternions, scalar-last, reordered to wxyz; its
+        batch shape kept). scipy is imported only here."""
+        try:
+            from scipy.spatial.transform import Rotation as ScipyRotation  # type: ignore[import-untyped]
+        except ImportError:
+            raise ImportError("Rotation.from_scipy needs scipy: pip install scipy") from None
+        if not isinstance(rotation, ScipyRotation):
+            raise TypeError(f"`rotation` must be a scipy.spatial.transform.Rotation, got {type(rotation).__name__}")
+        return cls.from_quat_xyzw(np.asarray(rotation.as_quat(canonical=False), dtype=np.float64))
+
+    def to_scipy(self) -> Any:
+        """The same rotations as a ``scipy.spatial.transform.Rotation`` (scalar-last quaternions; a batch of
+        shape ``()`` is scipy's single rotation). scipy is imported only here."""
+        try:
+            from scipy.spatial.transform import Rotation as ScipyRotation  # type: ignore[import-untyped]
+        except ImportError:
+            raise ImportError("Rotation.to_scipy needs scipy: pip install scipy") from None
+        return ScipyRotation.from_quat(np.asarray(_checks.to_numpy(self.as_quat_xyzw()), dtype=np.float64))
+
+    def as_euler(self, seq: str, *, frame: str, degrees: bool = False) -> Euler:
+        """Euler angles in canonical ranges (see :meth:`xyzw.Euler.from_rotation`); ``degrees=True`` gives an
+        Euler whose ``angles`` read in degrees (``np.asarray`` of it too, as scipy's ``as_euler``)."""
+        return _ABOVE["as_euler"](self, seq, frame, degrees)  # type: ignore[no-any-return]
 
     # --- batch ------------------------------------------------------------------
     def __len__(self) -> int:
@@ -531,15 +577,35 @@ class Rotation(Lazy):
         tt = _checks.float_array(t, "t")
         return start.slerp(end, tt).slerp(s1.slerp(s2, tt), 2 * tt * (1 - tt))
 
-    @classmethod
-    def mean(cls, rotations: Rotation, weights: Any = None) -> Rotation:
-        """The chordal L2 mean (Markley): the eigenvector of Σ wᵢ qᵢ qᵢᵀ with the largest eigenvalue."""
-        a = rotations.wxyz
+    def mean(self, weights: Any = None, *, axis: Any = None) -> Rotation:
+        """The chordal L2 mean (Markley): the eigenvector of Σ wᵢ qᵢ qᵢᵀ with the largest eigenvalue.
+
+        ``R.mean()`` averages the whole batch; ``axis`` (an int or a tuple) averages over those batch axes
+        only, as NumPy's reductions do; ``weights`` (non-negative) has the batch shape. ``Rotation.mean(rs)``
+        is the same call.
+        """
+        a = self.wxyz
         if _checks.is_dask(a):  # the mean is one value: reduce, then finish on the host
             a = np.asarray(a.compute())
+        batch = tuple(a.shape[:-1])
+        if axis is not None:
+            axes = _axes_of(axis, len(batch))
+            keep = [i for i in range(len(batch)) if i not in axes]
+            order = [*keep, *axes, len(batch)]
+            xp = num.namespace(a)
+            moved = xp.permute_dims(a, tuple(order)) if xp is not np else np.transpose(a, order)
+            groups = tuple(batch[i] for i in keep)
+            q = xp.reshape(moved, (*groups, -1, 4))
+            w = None
+            if weights is not None:
+                wa = _checks.float_array(weights, "weights")
+                if tuple(wa.shape) != batch:
+                    raise ShapeError(f"Expected `weights` to have the batch shape {batch}, got {tuple(wa.shape)}")
+                w = xp.reshape(np.transpose(wa, order[:-1]) if xp is np else xp.permute_dims(wa, tuple(order[:-1])), (*groups, -1))
+            return Rotation._trusted(_mean_groups(q, w))
         if isinstance(a, np.ndarray):  # NumPy float32 computes in float64, as everywhere
-            return cls._trusted(_mean(a.astype(np.float64), weights).astype(a.dtype))
-        return cls._trusted(_mean(a, weights))
+            return Rotation._trusted(_mean(a.astype(np.float64), weights).astype(a.dtype))
+        return Rotation._trusted(_mean(a, weights))
 
     def canonical(self) -> Rotation:
         """±q with w ≥ 0 (ties: first non-zero of x, y, z positive)."""
@@ -571,6 +637,40 @@ def _nonzero(v: Any, message: str) -> None:
     z = np.all(h == 0, axis=-1)
     if np.any(z):
         raise DegenerateInputError(message.format(format_indices(z)))
+
+
+def _axes_of(axis: Any, ndim: int) -> tuple[int, ...]:
+    axes = (axis,) if isinstance(axis, (int, np.integer)) else tuple(axis)
+    out = []
+    for ax in axes:
+        if not isinstance(ax, (int, np.integer)) or not -ndim <= ax < ndim:
+            raise ShapeError(f"`axis` {axis!r} is out of range for a batch of {ndim} axes")
+        out.append(int(ax) % ndim)
+    if len(set(out)) != len(out):
+        raise ShapeError(f"`axis` {axis!r} names an axis twice")
+    return tuple(out)
+
+
+def _mean_groups(q: Any, w: Any) -> Any:
+    """Markley's mean of each group ``q[..., :, :]`` (``(..., n, 4)``), weights ``(..., n)`` or None."""
+    if q.shape[-2] == 0:
+        raise DegenerateInputError("cannot average an empty batch of `rotations`")
+    xp = num.namespace(q)
+    host = isinstance(q, np.ndarray)
+    qq = q.astype(np.float64) if host else q
+    if w is not None:
+        hw = _checks.host(w)
+        if hw is not None and (np.any(hw < 0) or not np.all(np.any(hw > 0, axis=-1))):
+            raise DegenerateInputError("`weights` must be non-negative with a positive sum in each group")
+        qw = qq * (w.astype(np.float64) if host else w)[..., None]
+    else:
+        qw = qq
+    mtx = xp.matmul(xp.matrix_transpose(qw) if not host else np.swapaxes(qw, -1, -2), qq)
+    _, vecs = xp.linalg.eigh(mtx)
+    top = vecs[..., :, -1]
+    top = top * xp.where(top[..., :1] < 0, -1.0, 1.0)
+    out = call(_q.normalize, top)
+    return out.astype(q.dtype) if host else out
 
 
 def _mean(a: Any, weights: Any) -> Any:

@@ -28,7 +28,7 @@ from xyzw.backend import extension as _x
 from xyzw.backend import lift as _lift
 from xyzw.backend.dispatch import apply, apply_traced, call, call_checking, traced
 from xyzw.backend.pytree import pytree
-from xyzw.backend.values import Lazy, array_repr, finite_floats, readonly, slot_setters, wider
+from xyzw.backend.values import Lazy, array_repr, close_elements, finite_floats, readonly, slot_setters
 from xyzw.errors import FrameMismatchError, NotARotationError, ShapeError, SingularMatrixError, XyzwError, format_indices
 from xyzw.kernels import affine as _aff
 from xyzw.kernels import num
@@ -103,7 +103,14 @@ def _scale_class(m: Any) -> str:
     h = _checks.host(m)
     if h is None:
         return _DIAG
-    d = h[..., [0, 1, 2], [0, 1, 2]]
+    return _scale_class_of(h[..., [0, 1, 2], [0, 1, 2]])
+
+
+def _scale_class_of(factors: Any) -> str:
+    """Scale factors ``(..., 3)`` seen as a class (see :func:`_scale_class`)."""
+    d = _checks.host(factors)
+    if d is None:
+        return _DIAG
     if np.all(d == 1):
         return _I
     if np.all(d == d[..., :1]) and np.all(d > 0):
@@ -222,7 +229,7 @@ class Transform(Lazy):
         if c is not None:  # one translation: the kernel on its floats
             return cls._trusted(_TRANSLATION_ONE.f(*c), K.TRANSLATION)
         a = plain3(t, "t")
-        return cls._from_kernel(_aff.translation(_lift.split(a)), a, K.TRANSLATION)
+        return cls._trusted(call(_aff.translation, a, trailing=(4, 4)), K.TRANSLATION)
 
     @classmethod
     def from_scaling(cls, s: Any) -> Transform:
@@ -234,37 +241,35 @@ class Transform(Lazy):
         a = _checks.float_array(s, "s")
         if a.ndim == 0 or a.shape[-1] != 3:
             a = readonly(np.stack([a, a, a], axis=-1)) if isinstance(a, np.ndarray) else _stack3(a)
-        return cls._from_kernel(_aff.scaling(_lift.split(a)), a, K.SCALE)
+        return cls._trusted(call(_aff.scaling, a, trailing=(4, 4)), K.SCALE)
 
     @classmethod
     def from_rotation_x(cls, theta: Any) -> Transform:
         """Rx(θ): anticlockwise about +x, looking from +x toward the origin (radians)."""
-        return cls._elementary(_aff.rotation_x, theta)
+        return cls._elementary(0, theta)
 
     @classmethod
     def from_rotation_y(cls, theta: Any) -> Transform:
         """Ry(θ) = [[c, 0, s], [0, 1, 0], [−s, 0, c]] (radians)."""
-        return cls._elementary(_aff.rotation_y, theta)
+        return cls._elementary(1, theta)
 
     @classmethod
     def from_rotation_z(cls, theta: Any) -> Transform:
         """Rz(θ) = [[c, −s, 0], [s, c, 0], [0, 0, 1]] (radians)."""
-        return cls._elementary(_aff.rotation_z, theta)
+        return cls._elementary(2, theta)
 
     @classmethod
-    def _elementary(cls, kernel: Any, theta: Any) -> Transform:
+    def _elementary(cls, axis: int, theta: Any) -> Transform:
         if type(theta) is float and theta - theta == 0.0:  # one finite angle: the kernel on the float
-            return cls._trusted(_aff.build(kernel(theta), (0.0, 0.0, 0.0)), K.ROTATION)
+            return cls._trusted(_ELEMENTARY_ONE[axis].f(theta), K.ROTATION)
         a = _checks.float_array(theta, "theta")
-        c = float(a) if isinstance(a, np.ndarray) and a.ndim == 0 else a
-        lin = kernel(c)
-        return cls._from_kernel(_aff.build(lin, (0.0, 0.0, 0.0)), a, K.ROTATION)
+        return cls._trusted(call(_aff.elementary_rotation, a[..., None], axis=axis, trailing=(4, 4)), K.ROTATION)
 
     @classmethod
     def from_rotation(cls, rotation: Any) -> Transform:
         """The rotation ``R`` (a :class:`Rotation` or a ``(..., 3, 3)`` rotation matrix)."""
-        if isinstance(rotation, Rotation):
-            m = rotation.as_matrix()
+        if isinstance(rotation, Rotation):  # the quaternion's matrix straight into the 4x4, one pass
+            return cls._trusted(call(_aff.from_quaternion, rotation.wxyz, trailing=(4, 4)), K.ROTATION)
         else:
             m = _checks.float_array(rotation, "rotation", (3, 3))
             d, err = linalg.rotation_measures(m)
@@ -277,19 +282,16 @@ class Transform(Lazy):
                     f"`rotation` is not a rotation matrix at batch index {format_indices(host_bad)}: "
                     f"max |RᵀR − I| = {float(np.max(_checks.to_numpy(err))):.2e}, det = {float(np.min(_checks.to_numpy(d))):.6g}"
                 )
-        return cls._from_kernel(_aff.build(_lift.split_matrix(m), (0.0, 0.0, 0.0)), m, K.ROTATION)
+        return cls._trusted(call(_aff.from_linear, m, matrix=(True,), trailing=(4, 4)), K.ROTATION)
 
     @classmethod
     def from_shear(cls, *, xy: Any = 0.0, xz: Any = 0.0, yx: Any = 0.0, yz: Any = 0.0, zx: Any = 0.0, zy: Any = 0.0) -> Transform:
         """The shear x' = x + xy·y + xz·z, y' = y + yx·x + yz·z, z' = z + zx·x + zy·y."""
         parts = [_checks.float_array(v, n) for v, n in ((xy, "xy"), (xz, "xz"), (yx, "yx"), (yz, "yz"), (zx, "zx"), (zy, "zy"))]
         _checks.broadcast_batch(**{n: tuple(p.shape) for n, p in zip(("xy", "xz", "yx", "yz", "zx", "zy"), parts, strict=True)})
-        like = wider(*parts)
-        c = [float(p) if isinstance(p, np.ndarray) and p.ndim == 0 else p for p in parts]
-        lin = (1.0, c[0], c[1], c[2], 1.0, c[3], c[4], c[5], 1.0)
         hosts = [_checks.host(p) for p in parts]
         zero = all(h is not None and not np.any(h) for h in hosts)
-        return cls._from_kernel(_aff.build(lin, (0.0, 0.0, 0.0)), like, K.IDENTITY if zero else K.AFFINE)
+        return cls._trusted(call(_aff.shear, _stack_last(parts), trailing=(4, 4)), K.IDENTITY if zero else K.AFFINE)
 
     @classmethod
     def from_basis(cls, x_axis: Any, y_axis: Any, z_axis: Any, origin: Any = (0.0, 0.0, 0.0)) -> Transform:
@@ -297,14 +299,26 @@ class Transform(Lazy):
         names = ("x_axis", "y_axis", "z_axis", "origin")
         cols = [plain3(v, n) for v, n in zip((x_axis, y_axis, z_axis, origin), names, strict=True)]
         _checks.broadcast_batch(**{n: tuple(c.shape[:-1]) for n, c in zip(names, cols, strict=True)})
-        x, y, z, o = (_lift.split(c) for c in cols)
-        lin = (x[0], y[0], z[0], x[1], y[1], z[1], x[2], y[2], z[2])
-        m = _lift.join(_aff.build(lin, o), wider(*cols), (4, 4))
+        m = call(_aff.from_basis, *cols, trailing=(4, 4))
         return cls._trusted(m, _infer_kind(m))
 
     @classmethod
     def from_trs(cls, *, translation: Any = (0.0, 0.0, 0.0), rotation: Any = None, scale: Any = 1.0) -> Transform:
-        """T · R · S: scale first, then rotate, then translate (local → parent)."""
+        """T · R · S: scale first, then rotate, then translate (local → parent).
+
+        ``rotation`` is a :class:`Rotation` (or a rotation matrix), ``scale`` a number or ``(..., 3)``;
+        the batch shapes broadcast. With a Rotation the matrix is made in one pass."""
+        if rotation is None or isinstance(rotation, Rotation):
+            t = plain3(translation, "translation")
+            sc = _checks.float_array(scale, "scale")
+            if sc.ndim == 0 or sc.shape[-1] != 3:
+                sc = readonly(np.stack([sc, sc, sc], axis=-1)) if isinstance(sc, np.ndarray) else _stack3(sc)
+            q = rotation.wxyz if rotation is not None else np.array([1.0, 0.0, 0.0, 0.0], dtype=t.dtype)
+            _checks.broadcast_batch(translation=tuple(t.shape[:-1]), rotation=tuple(q.shape[:-1]), scale=tuple(sc.shape[:-1]))
+            m = call(_aff.from_trs, t, q, sc, trailing=(4, 4))
+            lin = _join_linear(_join_linear(_PARTS[K.TRANSLATION][0], _PARTS[K.ROTATION if rotation is not None else K.IDENTITY][0]),
+                               _scale_class_of(sc))  # fmt: skip
+            return cls._trusted(m, _kind_of(lin, True))
         out = cls.from_translation(translation)
         if rotation is not None:
             out = out.compose(cls.from_rotation(rotation))
@@ -589,7 +603,7 @@ class Transform(Lazy):
             bad = sv[..., -1] <= 3 * _checks.eps(lin.dtype) * sv[..., 0]
             if np.any(bad):
                 raise SingularMatrixError(f"cannot decompose a transform whose linear part is singular (batch index {format_indices(bad)})")
-        parts = _lift.join(_aff.decompose(_lift.split_matrix(self.matrix)), self.matrix)
+        parts = call(_aff.decompose, self.matrix, matrix=(True,))
         return Decomposition(
             translation=readonly(parts[..., 0:3] + 0.0),
             rotation=Rotation.from_matrix(_reshape(parts[..., 3:12], (*parts.shape[:-1], 3, 3)), orthonormalize=True),
@@ -600,7 +614,7 @@ class Transform(Lazy):
     def orthonormalized(self, method: str = "svd") -> Transform:
         """The same translation with L replaced by its nearest orthogonal matrix (repairs matrix creep)."""
         q = linalg.orthonormalize(self.linear, method=method)
-        out = _lift.join(_aff.build(_lift.split_matrix(q), _lift.split(self.translation)), q, (4, 4))
+        out = call(_aff.from_linear_translation, q, self.translation, matrix=(True, False), trailing=(4, 4))
         hq, ht = _checks.host(q), _checks.host(self.translation)
         if hq is None or ht is None:
             kind = K.ORTHOGONAL
@@ -610,11 +624,16 @@ class Transform(Lazy):
             kind = K.ORTHOGONAL if refl else (K.RIGID if has_t else K.ROTATION)
         return Transform._trusted(out, kind, self.to, self.frm)
 
+    def isclose(self, other: Transform, atol: float | None = None) -> Any:
+        """Per element of the broadcast batch: every matrix entry agrees within ``atol`` (default 1e-12
+        float64, 1e-5 float32); ``==`` is the exact comparison."""
+        tol = atol if atol is not None else (1e-5 if _checks.is_float32(self.matrix) else 1e-12)
+        _checks.require_concrete(self.matrix, "isclose")
+        return close_elements(self.matrix, other.matrix, tol, 2, "self", "other")
+
     def allclose(self, other: Transform, atol: float | None = None) -> bool:
         """True when every matrix entry agrees within ``atol`` (default 1e-12 float64, 1e-5 float32)."""
-        tol = atol if atol is not None else (1e-5 if _checks.is_float32(self.matrix) else 1e-12)
-        _checks.require_concrete(self.matrix, "allclose")
-        return bool(np.allclose(_checks.to_numpy(self.matrix), _checks.to_numpy(other.matrix), rtol=0, atol=tol))
+        return bool(np.all(self.isclose(other, atol)))
 
 
 _new = object.__new__
@@ -623,6 +642,7 @@ _set_kind, _set_to, _set_frm, _set_floats = slot_setters(Transform, "kind", "to"
 _COMPOSE = traced(_aff.compose, (16, 16))
 _APPLY_TO = {kernel: traced(kernel, (16, 3)) for kernel in (_aff.apply_point, _aff.apply_vector)}
 _TRANSLATION_ONE = traced(_aff.translation, (3,))
+_ELEMENTARY_ONE = tuple(traced(_aff.elementary_rotation, (1,), {"axis": axis}) for axis in range(3))
 _KIND_MEASURES = traced(_aff.kind_measures, (9,))
 _APPLY_HOMOGENEOUS = traced(_aff.apply_homogeneous, (16, 4))
 _INVERSE_ORTHOGONAL = traced(_aff.inverse_orthogonal, (16,))
@@ -713,6 +733,18 @@ def _infer_kind(m: Any) -> TransformKind:
     if np.all((c.uniform_scale | c.rigid) & ~c.reflection & ~c.skew):
         return K.SIMILARITY
     return K.AFFINE
+
+
+def _stack_last(parts: list[Any]) -> Any:
+    """Arrays of broadcastable shapes stacked along a new last axis (in their namespace)."""
+    if all(isinstance(p, np.ndarray) for p in parts):
+        return np.stack(np.broadcast_arrays(*parts), axis=-1)
+    import array_api_compat
+
+    like = next(p for p in parts if not isinstance(p, np.ndarray))
+    xp = array_api_compat.array_namespace(like)
+    parts = [_checks.from_host(p, like) if isinstance(p, np.ndarray) else p for p in parts]
+    return xp.stack(xp.broadcast_arrays(*parts), axis=-1)
 
 
 def _stack3(a: Any) -> Any:

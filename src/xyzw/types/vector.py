@@ -29,7 +29,7 @@ from xyzw.backend import checks as _checks
 from xyzw.backend import extension as _x
 from xyzw.backend.dispatch import apply, apply_traced, call, traced
 from xyzw.backend.pytree import pytree
-from xyzw.backend.values import Lazy, array_repr, finite_floats, join_frames, readonly, single_components, slot_setters
+from xyzw.backend.values import Lazy, array_repr, close_elements, finite_floats, join_frames, readonly, single_components, slot_setters
 from xyzw.errors import DegenerateInputError, PointAtInfinityError, format_indices
 from xyzw.kernels import num
 from xyzw.kernels import vec as _vec
@@ -132,10 +132,15 @@ class _Triple(Lazy):
     def _repr_latex_(self) -> str | None:
         return None if self.shape != () else f"$${_format.latex_array(self.array)}$$"
 
+    def isclose(self, other: _Triple, atol: float | None = None) -> Any:
+        """Per element of the broadcast batch: every component agrees within ``atol`` (default: 1e-12
+        float64, 1e-5 float32); ``==`` is the exact comparison."""
+        tol = atol if atol is not None else (1e-5 if _checks.is_float32(self.array) else 1e-12)
+        return close_elements(self.array, other.array, tol, 1, "self", "other")
+
     def allclose(self, other: _Triple, atol: float | None = None) -> bool:
         """True when every component agrees within ``atol`` (default: 1e-12 float64, 1e-5 float32)."""
-        tol = atol if atol is not None else (1e-5 if _checks.is_float32(self.array) else 1e-12)
-        return bool(np.allclose(_checks.to_numpy(self.array), _checks.to_numpy(other.array), rtol=0, atol=tol))
+        return bool(np.all(self.isclose(other, atol)))
 
 
 _new = object.__new__
@@ -144,6 +149,39 @@ _set_frame, _set_c = slot_setters(_Triple, "frame", "_c")
 
 def _scalar(s: Any) -> Any:
     return _checks.float_array(s, "scalar")
+
+
+def _is_plain(x: Any) -> bool:
+    """A number, list, tuple or array: data without a type, which an operator of a value does not guess at."""
+    return isinstance(x, (int, float, complex, list, tuple, np.ndarray, np.generic)) or hasattr(x, "__array_namespace__")
+
+
+def _plain_operand(left: Any, op: str, right: Any) -> TypeError:
+    def name(x: Any) -> str:
+        if isinstance(x, np.ndarray):
+            return f"ndarray of shape {x.shape}"
+        return type(x).__name__
+
+    return TypeError(
+        f"{name(left)} {op} {name(right)}: a plain array or number has no meaning here (is it a position or a "
+        "displacement?); wrap it first: xw.Vector(a) for a displacement, xw.Point(a) for a position "
+        "(Point + Vector moves a point, Vector ± Vector adds displacements)"
+    )
+
+
+def _operand(other: Any, kind: type, method: str) -> None:
+    """A method's other operand must be a value of ``kind`` (a plain array has no frame or meaning here)."""
+    if not isinstance(other, kind):
+        raise TypeError(f"`other` of {kind.__name__}.{method} must be a {kind.__name__}, got {type(other).__name__}")
+
+
+def _scaled(a: Any, s: Any, op: str) -> Any:
+    """``a * s`` or ``a / s`` over the batch, refused where it overflows (finite in, finite out)."""
+    with np.errstate(all="ignore"):
+        out = a * s[..., None] if op == "*" else a / s[..., None]
+    if isinstance(out, np.ndarray) and not _checks.sum_is_finite(out):
+        _checks.raise_if_overflowed(f"vector {op} scalar", out, 1)
+    return readonly(out)
 
 
 @pytree(leaves=("array",), static=("frame",))
@@ -157,6 +195,18 @@ class Vector(_Triple):
             return Point._trusted(apply_traced(_ADD, self, other), join_frames(self.frame, other.frame, "Vector + Point"))
         if isinstance(other, Vector) and not isinstance(other, Normal):
             return Vector._trusted(apply_traced(_ADD, self, other), join_frames(self.frame, other.frame, "Vector + Vector"))
+        if _is_plain(other):
+            raise _plain_operand(self, "+", other)
+        return NotImplemented
+
+    def __radd__(self, other: Any) -> Any:
+        if _is_plain(other):
+            raise _plain_operand(other, "+", self)
+        return NotImplemented
+
+    def __rsub__(self, other: Any) -> Any:
+        if _is_plain(other):
+            raise _plain_operand(other, "-", self)
         return NotImplemented
 
     def __sub__(self, other: Any) -> Any:
@@ -164,6 +214,8 @@ class Vector(_Triple):
             raise TypeError("Vector - Point has no meaning: a direction minus a position; did you mean Point - Vector?")
         if isinstance(other, Vector) and not isinstance(other, Normal):
             return Vector._trusted(apply_traced(_SUB, self, other), join_frames(self.frame, other.frame, "Vector - Vector"))
+        if _is_plain(other):
+            raise _plain_operand(self, "-", other)
         return NotImplemented
 
     def __neg__(self) -> Vector:
@@ -172,8 +224,7 @@ class Vector(_Triple):
     def __mul__(self, s: Any) -> Any:
         if isinstance(s, (_Triple, Homogeneous)):
             return NotImplemented
-        a = _scalar(s)
-        return type(self)._trusted(readonly(self.array * a[..., None]), self.frame)
+        return type(self)._trusted(_scaled(self.array, _scalar(s), "*"), self.frame)
 
     __rmul__ = __mul__
 
@@ -184,15 +235,17 @@ class Vector(_Triple):
         ha = _checks.host(a)
         if ha is not None and np.any(ha == 0):
             raise DegenerateInputError(f"cannot divide a {type(self).__name__} by zero (`scalar` is 0 at {format_indices(ha == 0)})")
-        return type(self)._trusted(readonly(self.array / a[..., None]), self.frame)
+        return type(self)._trusted(_scaled(self.array, a, "/"), self.frame)
 
     def dot(self, other: Vector) -> Any:
         """a·b, of the broadcast batch shape."""
+        _operand(other, Vector, "dot")
         join_frames(self.frame, other.frame, "dot")
         return apply(_vec.dot, self, other, out="scalar")
 
     def cross(self, other: Vector) -> Vector:
         """a×b (right-hand rule)."""
+        _operand(other, Vector, "cross")
         f = join_frames(self.frame, other.frame, "cross")
         return Vector._trusted(apply_traced(_CROSS, self, other), f)
 
@@ -207,6 +260,7 @@ class Vector(_Triple):
 
     def angle_to(self, other: Vector) -> Any:
         """The angle in [0, π] between the two directions: atan2(‖a×b‖, a·b)."""
+        _operand(other, Vector, "angle_to")
         join_frames(self.frame, other.frame, "angle_to")
         _require_nonzero(self, "self")
         _require_nonzero(other, "other")
@@ -214,12 +268,14 @@ class Vector(_Triple):
 
     def project_onto(self, other: Vector) -> Vector:
         """The component of ``self`` along ``other``: (a·b / b·b) b."""
+        _operand(other, Vector, "project_onto")
         f = join_frames(self.frame, other.frame, "project_onto")
         _require_nonzero(other, "other")
         return Vector._trusted(apply(_vec.project_onto, self, other), f)
 
     def lerp(self, other: Vector, t: Any) -> Vector:
         """a + t (b − a); ``t`` broadcasts with the batch."""
+        _operand(other, Vector, "lerp")
         f = join_frames(self.frame, other.frame, "lerp")
         return Vector._trusted(call(_vec.lerp, self.array, other.array, t=_t_vec(t, self.array)), f)
 
@@ -237,11 +293,15 @@ class Normal(Vector):
     def __add__(self, other: Any) -> Any:
         if isinstance(other, Normal):
             return Normal._trusted(apply(_vec.add, self, other), join_frames(self.frame, other.frame, "Normal + Normal"))
+        if _is_plain(other):
+            raise _plain_operand(self, "+", other)
         return NotImplemented
 
     def __sub__(self, other: Any) -> Any:
         if isinstance(other, Normal):
             return Normal._trusted(apply(_vec.sub, self, other), join_frames(self.frame, other.frame, "Normal - Normal"))
+        if _is_plain(other):
+            raise _plain_operand(self, "-", other)
         return NotImplemented
 
 
@@ -260,15 +320,27 @@ class Point(_Triple):
             )
         if isinstance(other, Vector) and not isinstance(other, Normal):
             return Point._trusted(apply_traced(_ADD, self, other), join_frames(self.frame, other.frame, "Point + Vector"))
+        if _is_plain(other):
+            raise _plain_operand(self, "+", other)
         return NotImplemented
 
-    __radd__ = __add__
+    def __radd__(self, other: Any) -> Any:
+        if _is_plain(other):
+            raise _plain_operand(other, "+", self)
+        return self.__add__(other)
+
+    def __rsub__(self, other: Any) -> Any:
+        if _is_plain(other):
+            raise _plain_operand(other, "-", self)
+        return NotImplemented
 
     def __sub__(self, other: Any) -> Any:
         if isinstance(other, Point):
             return Vector._trusted(apply_traced(_SUB, self, other), join_frames(self.frame, other.frame, "Point - Point"))
         if isinstance(other, Vector) and not isinstance(other, Normal):
             return Point._trusted(apply_traced(_SUB, self, other), join_frames(self.frame, other.frame, "Point - Vector"))
+        if _is_plain(other):
+            raise _plain_operand(self, "-", other)
         return NotImplemented
 
     def __mul__(self, s: Any) -> Any:
@@ -280,11 +352,13 @@ class Point(_Triple):
 
     def distance_to(self, other: Point) -> Any:
         """‖other − self‖."""
+        _operand(other, Point, "distance_to")
         join_frames(self.frame, other.frame, "distance_to")
         return apply(_vec.distance, self, other, out="scalar")
 
     def lerp(self, other: Point, t: Any) -> Point:
         """The point a + t (b − a); ``t`` broadcasts with the batch."""
+        _operand(other, Point, "lerp")
         f = join_frames(self.frame, other.frame, "lerp")
         return Point._trusted(call(_vec.lerp, self.array, other.array, t=_t_vec(t, self.array)), f)
 

@@ -8,11 +8,80 @@ wins by a stable sort.
 
 from __future__ import annotations
 
+import os
 from typing import Any
 
 import numpy as np
 
+from xyzw.errors import ResourceLimitError
+
 _CHUNK = 4_000_000  # candidate pixels per pass: bounds memory for large triangles
+BYTES_PER_PIXEL = 64  # colour (3 float64), depth (float64), the uint8 image and the temporaries of making it
+_CANDIDATE_BYTES = 48  # per candidate pixel of one pass: coordinates, weights, depth, keys
+
+
+def estimate_bytes(width: int, height: int) -> int:
+    """The memory a raster of ``width`` x ``height`` pixels needs at most, in bytes (an estimate)."""
+    n = int(width) * int(height)
+    return n * BYTES_PER_PIXEL + min(n, _CHUNK) * _CANDIDATE_BYTES
+
+
+def available_bytes() -> int | None:
+    """The memory the system can give without swapping (Linux's MemAvailable, else free pages); None if unknown."""
+    try:
+        with open("/proc/meminfo") as f:
+            for line in f:
+                if line.startswith("MemAvailable:"):
+                    return int(line.split()[1]) * 1024
+    except (OSError, ValueError, IndexError):
+        pass
+    try:
+        return int(os.sysconf("SC_AVPHYS_PAGES")) * int(os.sysconf("SC_PAGE_SIZE"))
+    except (AttributeError, ValueError, OSError):
+        return None
+
+
+def parse_bytes(text: str | int | float) -> int:
+    """``"2G"``, ``"500M"``, ``"64k"`` or a number of bytes (binary units: 1k = 1024)."""
+    if isinstance(text, (int, float)):
+        value = float(text)
+    else:
+        t = str(text).strip().upper().removesuffix("B").removesuffix("I")
+        units = {"K": 2**10, "M": 2**20, "G": 2**30, "T": 2**40}
+        mult = units.get(t[-1:], 1)
+        try:
+            value = float(t[:-1] if t[-1:] in units else t) * mult
+        except ValueError:
+            raise ValueError(f"`max_memory` must be a size such as 2G, 500M or 1048576, got {text!r}") from None
+    if not value > 0 or value == float("inf"):
+        raise ValueError(f"`max_memory` must be a positive size, got {text!r}")
+    return int(value)
+
+
+def check_raster_size(width: int, height: int, max_memory: str | int | float | None = None) -> None:
+    """Refuse, before allocating, a raster whose estimated memory exceeds ``max_memory`` (bytes or ``"2G"``;
+    by default half the memory the system has available), with the estimate in the message."""
+    need = estimate_bytes(width, height)
+    if max_memory is None:
+        avail = available_bytes()
+        if avail is None:
+            return
+        limit, what = avail // 2, f"half the available memory ({_size(avail)})"
+    else:
+        limit = parse_bytes(max_memory)
+        what = f"the limit max_memory={_size(limit)}"
+    if need > limit:
+        raise ResourceLimitError(
+            f"a {width}x{height} image needs about {_size(need)}, more than {what}; "
+            f"render a smaller image or raise the limit (`max_memory`, or --max-memory in `xyzw render`)"
+        )
+
+
+def _size(n: int) -> str:
+    for unit, k in (("TB", 2**40), ("GB", 2**30), ("MB", 2**20), ("kB", 2**10)):
+        if n >= k:
+            return f"{n / k:.1f} {unit}"
+    return f"{n} B"
 
 
 class Canvas:
@@ -56,7 +125,7 @@ class Canvas:
         y0 = np.clip(np.floor(y.min(axis=1) - 0.5), 0, self.height - 1).astype(np.int64)
         y1 = np.clip(np.ceil(y.max(axis=1) - 0.5), 0, self.height - 1).astype(np.int64)
         onscreen = (x.max(axis=1) >= 0) & (x.min(axis=1) <= self.width) & (y.max(axis=1) >= 0) & (y.min(axis=1) <= self.height)
-        ok = (area != 0) & onscreen & np.all(np.isfinite(s.reshape(len(s), -1)), axis=1)
+        ok = (area != 0) & np.isfinite(area) & onscreen & np.all(np.isfinite(s.reshape(len(s), -1)), axis=1)
         ids = np.nonzero(ok)[0]
         w = x1 - x0 + 1
         h = y1 - y0 + 1
@@ -97,7 +166,7 @@ class Canvas:
         if len(s) == 0:
             return
         length = np.hypot(s[:, 1, 0] - s[:, 0, 0], s[:, 1, 1] - s[:, 0, 1])
-        k = np.clip(np.ceil(length * 2).astype(np.int64), 1, 8 * (self.width + self.height))
+        k = np.clip(np.nan_to_num(np.ceil(length * 2), posinf=0.0), 1, 8 * (self.width + self.height)).astype(np.int64)
         seg = np.repeat(np.arange(len(s)), k + 1)
         t = (np.arange(len(seg)) - np.repeat(np.cumsum(k + 1) - (k + 1), k + 1)) / np.repeat(k, k + 1)
         p = s[seg, 0] + (s[seg, 1] - s[seg, 0]) * t[:, None]

@@ -10,7 +10,7 @@ import numpy as np
 
 from xyzw.apps.render import pipeline as pl
 from xyzw.apps.render.mesh import Lines, Mesh, axes
-from xyzw.apps.render.raster import Canvas
+from xyzw.apps.render.raster import Canvas, check_raster_size
 from xyzw.errors import XyzwError
 from xyzw.interop.frames import FrameGraph
 from xyzw.types.camera import Camera, Projection, Viewport
@@ -116,10 +116,22 @@ class Scene:
             out.append((pl.ndc_to_pixels(pl.perspective_divide(clip), self.viewport), cols[src], width))
         return out
 
-    def render(self, mode: str = "flat") -> Any:
-        """The image ``(height, width, 3)`` ``uint8``: ``mode`` is ``"flat"`` (z-buffered, flat-shaded) or ``"wireframe"``."""
+    def render(self, mode: str = "flat", *, max_memory: str | int | None = None) -> Any:
+        """The image ``(height, width, 3)`` ``uint8``: ``mode`` is ``"flat"`` (z-buffered, flat-shaded) or ``"wireframe"``.
+
+        An image whose estimated memory exceeds ``max_memory`` (bytes, or a size such as ``"2G"``; by
+        default half of the memory the system has available) raises
+        :class:`~xyzw.errors.ResourceLimitError` before anything is allocated, with the estimate.
+        """
         if mode not in ("flat", "wireframe"):
             raise ValueError(f"`mode` must be 'flat' or 'wireframe', got {mode!r}")
+        check_raster_size(self.viewport.width, self.viewport.height, max_memory)
+        # screen positions far outside the image may overflow (a field of view near 0): such triangles and
+        # segments are off screen and not drawn, without a NumPy warning
+        with np.errstate(all="ignore"):
+            return self._render(mode)
+
+    def _render(self, mode: str) -> Any:
         d0, d1 = self.projection.depth_range
         canvas = Canvas(self.viewport.width, self.viewport.height, self.background, nearer_is_smaller=d0 < d1)
         screen, cols = self._screen_triangles()
@@ -134,6 +146,10 @@ class Scene:
 
     def svg(self) -> str:
         """The scene as SVG: polygons drawn far to near (painter's algorithm), then lines."""
+        with np.errstate(all="ignore"):  # as in render: what overflows is off screen
+            return self._svg()
+
+    def _svg(self) -> str:
         W, H = self.viewport.width, self.viewport.height
         screen, cols = self._screen_triangles()
         d0, d1 = self.projection.depth_range
@@ -156,15 +172,15 @@ class Scene:
         parts.append("</svg>")
         return "\n".join(parts)
 
-    def save(self, path: str | os.PathLike[str], mode: str = "flat") -> Path:
-        """Write ``.png`` (Pillow) or ``.svg``; the file is written atomically."""
+    def save(self, path: str | os.PathLike[str], mode: str = "flat", *, max_memory: str | int | None = None) -> Path:
+        """Write ``.png`` (Pillow) or ``.svg``; the file is written atomically (``max_memory`` as in :meth:`render`)."""
         p = Path(path)
         suffix = p.suffix.lower()
         if suffix == ".svg":
             data = self.svg().encode()
             _atomic_write(p, data)
         elif suffix == ".png":
-            save_png(self.render(mode), p)
+            save_png(self.render(mode, max_memory=max_memory), p)
         else:
             raise ValueError(f"`path` must end in .png or .svg, got {p.name!r}")
         return p

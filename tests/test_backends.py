@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import xyzw as xw
-from xyzw.kernels import affine, camera, mat, num, projection, quat, vec
+from xyzw.kernels import affine, camera, lie, mat, num, projection, quat, vec
 
 xp = pytest.importorskip("array_api_strict")
 
@@ -43,9 +43,23 @@ KERNELS = {
     "vec.lerp_angles": (vec.lerp_angles, [(3,), (3,), ()]),
     "quat.from_any_axis_angle": (quat.from_any_axis_angle, [(3,), ()]),
     "quat.to_axis_angle_packed": (quat.to_axis_angle_packed, [(4,)]),
+    "quat.from_mrp": (quat.from_mrp, [(3,)]),
+    "quat.to_mrp": (quat.to_mrp, [("q",)]),
     "quat.about_axis": (lambda t: quat.about_axis((t,), 1), [()]),
     "affine.elementary_rotation": (lambda t: affine.elementary_rotation((t,), 2), [()]),
     "affine.from_linear": (affine.from_linear, [(9,)]),
+    "lie.skew": (lie.skew, [(3,)]),
+    "lie.so3_left_jacobian": (lie.so3_left_jacobian, [(3,)]),
+    "lie.so3_right_jacobian": (lie.so3_right_jacobian, [(3,)]),
+    "lie.so3_left_jacobian_inverse": (lie.so3_left_jacobian_inverse, [(3,)]),
+    "lie.so3_right_jacobian_inverse": (lie.so3_right_jacobian_inverse, [(3,)]),
+    "lie.se3_left_jacobian": (lie.se3_left_jacobian, [(6,)]),
+    "lie.se3_right_jacobian": (lie.se3_right_jacobian, [(6,)]),
+    "lie.se3_left_jacobian_inverse": (lie.se3_left_jacobian_inverse, [(6,)]),
+    "lie.se3_right_jacobian_inverse": (lie.se3_right_jacobian_inverse, [(6,)]),
+    "lie.se3_exp": (lie.se3_exp, [(6,)]),
+    "lie.se3_log": (lambda xi: lie.se3_log(lie.se3_exp(xi)), [(6,)]),
+    "lie.se3_adjoint": (lambda xi: lie.se3_adjoint(lie.se3_exp(xi)), [(6,)]),
     "affine.from_quaternion": (affine.from_quaternion, [("q",)]),
     "affine.from_trs": (affine.from_trs, [(3,), ("q",), (3,)]),
     "affine.from_linear_translation": (affine.from_linear_translation, [(9,), (3,)]),
@@ -190,7 +204,7 @@ def test_kernel_agrees_on_floats_numpy_and_array_api_strict(name):
 
 def test_every_kernel_module_function_is_covered():
     names = set()
-    for mod, prefix in ((vec, "vec"), (quat, "quat"), (affine, "affine"), (mat, "mat"), (camera, "camera")):
+    for mod, prefix in ((vec, "vec"), (quat, "quat"), (affine, "affine"), (mat, "mat"), (camera, "camera"), (lie, "lie")):
         for attr in dir(mod):
             f = getattr(mod, attr)
             if callable(f) and getattr(f, "__module__", "") == mod.__name__ and not attr.startswith("_"):

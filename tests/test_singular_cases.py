@@ -525,3 +525,19 @@ def test_row_46_float32_depth_precision_limit_is_real_and_reversed_z_fixes_it():
     ]
     assert z[0] == z[1]
     assert z[2] != z[3]
+
+
+@pytest.mark.parametrize("delta", [1e-4, 1e-6, 1e-8, 1e-10, 1e-12])
+def test_two_vectors_nearly_opposite_keep_full_accuracy(delta):
+    """b at π − δ from a: the rotation takes b̂ to â to rounding (1 + â·b̂ as ‖â + b̂‖²/2, â×b̂ as â×(â + b̂))."""
+    rng = np.random.default_rng(int(-np.log10(delta)))
+    worst = 0.0
+    for _ in range(100):
+        a = rng.normal(size=3)
+        a /= np.linalg.norm(a)
+        perp = np.cross(a, rng.normal(size=3))
+        perp /= np.linalg.norm(perp)
+        b = -np.cos(delta) * a + np.sin(delta) * perp
+        bn = b / np.linalg.norm(b)
+        worst = max(worst, float(np.linalg.norm(np.asarray(xw.Rotation.from_two_vectors(b, a).apply(bn)) - a)))
+    assert worst < 2e-15, worst

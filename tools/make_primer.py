@@ -125,6 +125,18 @@ SECTIONS: list[tuple[str, str, list[str]]] = [
             "float(q.sandwich(p).w)",
         ],
     ),
+    (
+        "The right Jacobian of SO(3), from its kernel",
+        "Jr(ω) = I − a[ω]× + b[ω]×² (docs/lie.md) for a turn θ about z: the kernel's closed form (it takes "
+        "its Taylor series below θ = 0.1, the first branch of each entry) is the familiar "
+        "[[sin θ/θ, (1 − cos θ)/θ], [−(1 − cos θ)/θ, sin θ/θ]].",
+        [
+            "from xyzw.kernels import lie",
+            "theta = sp.symbols('theta', positive=True)",
+            "closed = lambda e: sp.nsimplify(sp.simplify(e).args[-1][0]) if isinstance(sp.simplify(e), sp.Piecewise) else sp.nsimplify(e)",
+            "sp.Matrix(3, 3, [closed(e) for e in lie.so3_right_jacobian((0, 0, theta))])",
+        ],
+    ),
 ]
 
 

@@ -34,6 +34,7 @@ from xyzw.interop.frames import FrameGraph, UnknownFrameError
 from xyzw.types import euler
 from xyzw.types.camera import Camera, Frustum, Projection, Viewport, project, unproject
 from xyzw.types.euler import Euler, wrap_angle
+from xyzw.types.interpolation import RotationSpline, Slerp
 from xyzw.types.quaternion import Quaternion
 from xyzw.types.rotation import Rotation
 from xyzw.types.transform import Decomposition, Transform, TransformKind
@@ -44,6 +45,7 @@ from xyzw.types.vector import Homogeneous, Normal, Point, Vector
 _PUBLIC_MODULES = {
     "basis": "xyzw.arrays.basis",
     "linalg": "xyzw.arrays.linalg",
+    "lie": "xyzw.arrays.lie",
     "vec": "xyzw.arrays.vec",
     "euler": "xyzw.types.euler",
     "conventions": "xyzw.interop.conventions",
@@ -117,8 +119,10 @@ __all__ = [
     "Quaternion",
     "ResourceLimitError",
     "Rotation",
+    "RotationSpline",
     "ShapeError",
     "SingularMatrixError",
+    "Slerp",
     "Transform",
     "TransformKind",
     "UnknownFrameError",

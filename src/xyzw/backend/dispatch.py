@@ -209,14 +209,37 @@ def call(kernel: Any, *arrays: Any, out: str = "vec", trailing: tuple[int, ...] 
     if on_floats and (traced or finite):
         res = _run_floats(kernel, comps, params, traced) if finite else _scalar(kernel, comps, params)
     else:
-        with np.errstate(all="ignore"):  # a NumPy overflow is refused below, not warned about
-            res = kernel(*comps, **params)
+        try:
+            with np.errstate(all="ignore"):  # a NumPy overflow is refused below, not warned about
+                res = kernel(*comps, **params)
+        except ValueError:
+            _refuse_mismatch(kernel, arrays, matrix, params)
+            raise
     if out == "bool":
         return _lift.join_bool(res, like)
-    joined = _lift.join_scalar(res, like) if out == "scalar" else _lift.join(res, like, trailing)
+    with np.errstate(all="ignore"):  # float64 components rounded to float32 may overflow: refused below
+        joined = _lift.join_scalar(res, like) if out == "scalar" else _lift.join(res, like, trailing)
     if finite and type(joined) is np.ndarray:
         _refuse_overflow(kernel, joined, 0 if out == "scalar" else len(trailing) if trailing is not None else 1)
     return readonly(joined)
+
+
+def _refuse_mismatch(kernel: Any, arrays: tuple[Any, ...], matrix: tuple[bool, ...] | None, params: dict[str, Any]) -> None:
+    """Raise :class:`~xyzw.errors.ShapeError` naming the batch shapes where the inputs do not broadcast."""
+    from xyzw.errors import ShapeError
+
+    shapes = [tuple(a.shape[: a.ndim - (2 if matrix is not None and matrix[i] else 1)]) for i, a in enumerate(arrays)]
+    labels = ("`self`", "`other`") if len(shapes) == 2 else tuple(f"argument {i + 1}" for i in range(len(shapes)))
+    named = [f"{label} of batch shape {sh}" for label, sh in zip(labels, shapes, strict=True)]
+    for k, v in params.items():
+        if _is_array(v) and np.ndim(v):
+            shapes.append(tuple(np.shape(v)))
+            named.append(f"`{k}` of shape {tuple(np.shape(v))}")
+    try:
+        np.broadcast_shapes(*shapes)
+    except ValueError:
+        op = _checks.public_operation(_name(kernel).removeprefix("xyzw.kernels."))
+        raise ShapeError(f"{op}: batch shapes do not broadcast: {', '.join(named)}") from None
 
 
 def _refuse_overflow(kernel: Any, res: Any, n_trailing: int) -> None:

@@ -63,6 +63,8 @@ def entries() -> list[Entry]:
         _e("kernels.quat.from_two_vectors", 3, 3, dyn=("tol",)),
         _e("kernels.quat.from_axis_angle", 3, dyn=("theta",)),
         _e("kernels.quat.from_any_axis_angle", 3, dyn=("theta",)),
+        _e("kernels.quat.from_mrp", 3),
+        _e("kernels.quat.to_mrp", 4),
         _e("kernels.quat.to_axis_angle_packed", 4),
         *(_e("kernels.quat.about_axis", 1, axis=axis) for axis in range(3)),
         _e("kernels.vec.lerp_angles", 3, 3, dyn=("t",)),
@@ -112,6 +114,13 @@ def entries() -> list[Entry]:
         _e("kernels.affine.decompose", 16),
         _e("kernels.affine.kind_measures", 9),
         _e("kernels.affine.from_inverse_linear", 9, 3),
+        # Lie groups: SO(3) and SE(3) (tangent (v, ω))
+        _e("kernels.lie.skew", 3),
+        *(_e(f"kernels.lie.so3_{k}", 3) for k in ("left_jacobian", "right_jacobian", "left_jacobian_inverse", "right_jacobian_inverse")),
+        *(_e(f"kernels.lie.se3_{k}", 6) for k in ("left_jacobian", "right_jacobian", "left_jacobian_inverse", "right_jacobian_inverse")),
+        _e("kernels.lie.se3_exp", 6),
+        _e("kernels.lie.se3_log", 16),
+        _e("kernels.lie.se3_adjoint", 16),
         # camera and projection
         *(_e(f"kernels.camera.{k}", 3, 3, 3) for k in ("from_vrp", "look_at_rh")),
         _e("kernels.camera.sin_between", 3, 3),
@@ -125,4 +134,4 @@ def entries() -> list[Entry]:
 
 def source_files() -> tuple[str, ...]:
     """The files (below the package) whose source the extension is built from: the kernels'."""
-    return tuple(f"kernels/{m}.py" for m in ("num", "vec", "quat", "mat", "affine", "camera", "projection", "catalogue"))
+    return tuple(f"kernels/{m}.py" for m in ("num", "vec", "quat", "mat", "affine", "lie", "camera", "projection", "catalogue"))

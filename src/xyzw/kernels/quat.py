@@ -210,6 +210,20 @@ def canonical(q: Q) -> Q:
     return (w * s + 0.0, x * s + 0.0, y * s + 0.0, z * s + 0.0)
 
 
+def from_mrp(p: V) -> Q:
+    """Modified Rodrigues parameters p = n̂ tan(θ/4) -> q = [1 − ‖p‖², 2p] / (1 + ‖p‖²)."""
+    p2 = p[0] * p[0] + p[1] * p[1] + p[2] * p[2]
+    k = 1.0 / (1.0 + p2)
+    return ((1.0 - p2) * k, 2.0 * p[0] * k, 2.0 * p[1] * k, 2.0 * p[2] * k)
+
+
+def to_mrp(q: Q) -> V:
+    """The shortest MRP (‖p‖ ≤ 1) of a unit quaternion: p = v / (1 + w) for the q with w ≥ 0."""
+    s = num.where(q[0] < 0, -1.0, 1.0)
+    d = 1.0 + q[0] * s
+    return (q[1] * s / d, q[2] * s / d, q[3] * s / d)
+
+
 def from_axis_angle(axis: V, theta: Any) -> Q:
     """[cos(θ/2), sin(θ/2) n̂] for a unit axis n̂."""
     h = theta / 2
@@ -418,13 +432,17 @@ def to_euler(q: Q, axes: tuple[int, int, int], intrinsic: bool, lock_tol: Any) -
 def from_two_vectors(a: V, b: V, tol: Any) -> Q:
     """The shortest-arc rotation taking direction a to direction b.
 
-    [1 + â·b̂, â×b̂] normalised; when a and b are antiparallel, 180° about
-    â × e, e the basis axis along a's smallest component (deterministic).
+    [1 + â·b̂, â×b̂] normalised, with 1 + â·b̂ taken as ‖â + b̂‖²/2 and â×b̂ as â×(â + b̂), which do
+    not cancel for nearly opposite vectors; when a and b are antiparallel, 180° about â × e, e the basis axis along a's
+    smallest component (deterministic).
     """
     an = _vec.normalize(a)
     bn = _vec.normalize(b)
     d = _vec.dot(an, bn)
-    c = _vec.cross(an, bn)
+    # s = â + b̂ is exact where b̂ ≈ −â (Sterbenz), and â × s = â × b̂ without the cancellation of â × b̂
+    s = (an[0] + bn[0], an[1] + bn[1], an[2] + bn[2])
+    one_plus_d = 0.5 * (s[0] * s[0] + s[1] * s[1] + s[2] * s[2])
+    c = _vec.cross(an, s)
     anti = (d < 0) & (_vec.norm(c) <= tol)
     ax, ay, az = num.abs(an[0]), num.abs(an[1]), num.abs(an[2])
     use_x = (ax <= ay) & (ax <= az)
@@ -432,7 +450,7 @@ def from_two_vectors(a: V, b: V, tol: Any) -> Q:
     e = (num.where(use_x, 1.0, 0.0), num.where(use_x, 0.0, num.where(use_y, 1.0, 0.0)),
          num.where(use_x, 0.0, num.where(use_y, 0.0, 1.0)))  # fmt: skip
     p = _vec.cross(an, e)
-    q = (num.where(anti, 0.0, 1 + d), num.where(anti, p[0], c[0]), num.where(anti, p[1], c[1]), num.where(anti, p[2], c[2]))
+    q = (num.where(anti, 0.0, one_plus_d), num.where(anti, p[0], c[0]), num.where(anti, p[1], c[1]), num.where(anti, p[2], c[2]))
     return normalize(q)
 
 

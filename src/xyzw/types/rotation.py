@@ -300,8 +300,13 @@ class Rotation(Lazy):
         return cls._trusted(call(_q.from_any_axis_angle, ax, theta=tt))
 
     @classmethod
-    def from_rotvec(cls, rotvec: Any) -> Rotation:
-        """The exponential map of a rotation vector θ n̂ (radians); exactly identity at 0."""
+    def from_rotvec(cls, rotvec: Any, *, degrees: bool = False) -> Rotation:
+        """The exponential map of a rotation vector θ n̂ (radians, or degrees with ``degrees=True``);
+        exactly identity at 0."""
+        if degrees is not False:
+            if degrees is not True:
+                raise TypeError(f"`degrees` must be True or False, got {degrees!r}")
+            rotvec = plain3(rotvec, "rotvec") * (np.pi / 180.0)
         c = single3(rotvec)
         if c is not None:
             return cls._trusted(_FROM_ROTVEC_ONE.f(*c))
@@ -309,9 +314,94 @@ class Rotation(Lazy):
         return cls._trusted(call(_q.from_rotvec, v))
 
     @classmethod
+    def align_vectors(cls, a: Any, b: Any, weights: Any = None, *, return_sensitivity: bool = False) -> tuple[Any, ...]:
+        """Wahba's problem: ``(R, rssd)``, or ``(R, rssd, sensitivity)``, with a ≈ R b for pairs ``(N, 3)``.
+
+        ``weights`` ``(N,)`` (non-negative; one +inf makes that pair exact); one pair gives the shortest
+        arc. Kabsch's SVD with the reflection fixed; rssd and sensitivity as scipy defines them
+        (:mod:`xyzw.arrays.alignment`). Collinear vectors, zero weights or zero vectors raise
+        :class:`~xyzw.errors.DegenerateInputError`."""
+        from xyzw.arrays import alignment
+
+        out = alignment.align_vectors(a, b, weights, return_sensitivity=return_sensitivity)
+        return (cls._trusted(readonly(out[0])), *out[1:])
+
+    @classmethod
+    def from_davenport(cls, axes: Any, angles: Any, *, frame: str, degrees: bool = False) -> Rotation:
+        """Rotations about three (or fewer) axes ``(k, 3)``, consecutive ones orthogonal, by ``angles``
+        ``(..., k)``: intrinsic R = R₁(a₁) R₂(a₂) R₃(a₃), extrinsic R = R₃(a₃) R₂(a₂) R₁(a₁)."""
+        from xyzw.arrays import davenport
+
+        f = parse_frame(frame)
+        ang = _checks.float_array(angles, "angles", keep=False)
+        ang = ang * (np.pi / 180.0) if degrees else ang
+        return cls._trusted(readonly(np.asarray(davenport.from_davenport(axes, ang, f == "intrinsic"))))
+
+    def as_davenport(self, axes: Any, *, frame: str, degrees: bool = False) -> Any:
+        """The Davenport angles ``(..., 3)`` about ``axes`` ``(3, 3)`` (see :meth:`from_davenport`); at gimbal
+        lock the third is 0."""
+        from xyzw.arrays import davenport
+
+        f = parse_frame(frame)
+        out = davenport.as_davenport(self.wxyz, axes, f == "intrinsic")
+        return readonly(out * (180.0 / np.pi) if degrees else out)
+
+    @classmethod
+    def create_group(cls, group: str, axis: str = "Z") -> Rotation:
+        """The rotation group ``"I"`` (icosahedral, 60), ``"O"`` (octahedral, 24), ``"T"`` (tetrahedral, 12),
+        ``"Cn"`` (cyclic, about ``axis``) or ``"Dn"`` (dihedral), as a 1-d batch in scipy's order."""
+        from xyzw.arrays import groups
+
+        return cls.from_quat_xyzw(groups.group_xyzw(group, axis))
+
+    def reduce(self, left: Rotation | None = None, right: Rotation | None = None, *, return_indices: bool = False) -> Any:
+        """q = l @ self @ r with l from ``left`` and r from ``right`` (groups; None: the identity) chosen so
+        that q turns the least; with ``return_indices``, also the indices of l and r (None for a missing side)."""
+        from xyzw.arrays import groups
+
+        for name, g in (("left", left), ("right", right)):
+            if g is not None and not isinstance(g, Rotation):
+                raise TypeError(f"`{name}` must be an xyzw.Rotation (a group), got {type(g).__name__}")
+        q, li, ri = groups.reduce_wxyz(_host_quats(self), _host_quats(left), _host_quats(right))
+        out = Rotation._trusted(readonly(q.reshape(*self.shape, 4).astype(self.dtype, copy=False)))
+        if not return_indices:
+            return out
+        shape = self.shape
+        return out, (None if left is None else li.reshape(shape)), (None if right is None else ri.reshape(shape))
+
+    @classmethod
+    def from_mrp(cls, mrp: Any) -> Rotation:
+        """From modified Rodrigues parameters p = n̂ tan(θ/4) ``(..., 3)``: q = [1 − ‖p‖², 2p]/(1 + ‖p‖²)."""
+        return cls._trusted(call(_q.from_mrp, plain3(mrp, "mrp")))
+
+    def as_mrp(self) -> Any:
+        """The shortest modified Rodrigues parameters ``(..., 3)`` (‖p‖ ≤ 1): p = v/(1 + w) for w ≥ 0."""
+        return call(_q.to_mrp, self.wxyz)
+
+    @classmethod
+    def concatenate(cls, rotations: Any) -> Rotation:
+        """One batch from a sequence of rotations (single ones count as one), along the first axis."""
+        items = list(rotations) if not isinstance(rotations, Rotation) else [rotations]
+        if not items or not all(isinstance(r, Rotation) for r in items):
+            raise TypeError("`rotations` must be a non-empty sequence of xyzw.Rotation")
+        tags = {(r.to, r.frm) for r in items}
+        if len(tags) > 1:
+            raise FrameMismatchError(f"cannot concatenate rotations tagged with different frames: {sorted(tags, key=str)}")
+        parts = [np.asarray(_checks.to_numpy(r.wxyz)).reshape(-1, 4) if r.shape == () else _checks.to_numpy(r.wxyz) for r in items]
+        if any(p.ndim != 2 for p in parts):
+            raise ShapeError("Rotation.concatenate joins single rotations and 1-d batches")
+        to, frm = tags.pop()
+        return cls._trusted(np.concatenate(parts, axis=0), to, frm)
+
+    @classmethod
     def from_euler(cls, angles: Any, seq: str, *, frame: str, degrees: bool = False) -> Rotation:
         """From Euler angles; see :class:`xyzw.Euler` for ``seq`` and ``frame``. ``degrees=True`` reads the
-        angles in degrees (a_rad = a_deg · π/180); radians are the default."""
+        angles in degrees (a_rad = a_deg · π/180); radians are the default.
+
+        ``seq`` may also name one or two axes (``"Z"``, ``"XY"``), with angles ``(..., len(seq))`` (one
+        axis: ``(...)`` too): the rotations about them in the same order and frame."""
+        if type(seq) is str and len(seq) in (1, 2):
+            return _short_euler(cls, angles, seq, frame, degrees)
         if degrees is not False:
             return _ABOVE["euler"](angles, seq, frame=frame, degrees=degrees).to_rotation()  # type: ignore[no-any-return]
         if type(angles) is _NDARRAY and angles.shape == (3,) and angles.dtype is _F64:
@@ -405,9 +495,36 @@ class Rotation(Lazy):
         packed_ = call(_q.to_axis_angle_packed, self.wxyz)
         return readonly(packed_[..., :3]), readonly(packed_[..., 3])
 
-    def as_rotvec(self) -> Any:
-        """Rotation vectors θ n̂ with θ in [0, π] (at θ = π the canonical quaternion decides the sign)."""
-        return call(_q.to_rotvec, self.wxyz)
+    def as_rotvec(self, *, degrees: bool = False) -> Any:
+        """Rotation vectors θ n̂ with θ in [0, π] (at θ = π the canonical quaternion decides the sign);
+        in degrees with ``degrees=True``."""
+        out = call(_q.to_rotvec, self.wxyz)
+        return readonly(out * (180.0 / np.pi)) if degrees else out
+
+    # --- the Lie group SO(3) (docs/lie.md: perturbations on the right) ----------------
+    @classmethod
+    def exp(cls, omega: Any) -> Rotation:
+        """exp(ω) of rotation vectors ``(..., 3)``: the same numbers as :meth:`from_rotvec`."""
+        return cls.from_rotvec(omega)
+
+    def log(self) -> Any:
+        """log(R) as rotation vectors ``(..., 3)`` with θ in [0, π]: the same numbers as :meth:`as_rotvec`."""
+        return self.as_rotvec()
+
+    def adjoint(self) -> Any:
+        """Ad(R) ``(..., 3, 3)``: R exp(ω) R⁻¹ = exp(Ad(R) ω); for SO(3) it is the rotation matrix."""
+        return self.as_matrix()
+
+    def plus(self, delta: Any) -> Rotation:
+        """R ⊕ δ = R @ exp(δ): a perturbation δ ``(..., 3)`` in the tangent space of R (on the right)."""
+        out: Rotation = self @ Rotation.exp(delta)
+        return out.with_frames(self.to, self.frm)
+
+    def minus(self, other: Rotation) -> Any:
+        """R ⊖ S = log(S⁻¹ @ R) ``(..., 3)``, so that S ⊕ (R ⊖ S) = R."""
+        if not isinstance(other, Rotation):
+            raise TypeError(f"`other` of Rotation.minus must be a Rotation, got {type(other).__name__}")
+        return (other.inverse() @ self).log()
 
     @classmethod
     def from_scipy(cls, rotation: Any) -> Rotation:
@@ -507,9 +624,10 @@ class Rotation(Lazy):
             return call(kernel, *args, matrix=matrix)
         return call_checking(kernel, *args, unchecked=check, matrix=matrix)
 
-    def apply(self, vectors: Any) -> Any:
-        """Rotate plain ``(..., 3)`` vectors (or points about the origin)."""
-        return self._rotate(plain3(vectors, "vectors", finite=False), unchecked="vectors")
+    def apply(self, vectors: Any, *, inverse: bool = False) -> Any:
+        """Rotate plain ``(..., 3)`` vectors (or points about the origin); ``inverse=True`` applies R⁻¹."""
+        r = self.inverse() if inverse else self
+        return r._rotate(plain3(vectors, "vectors", finite=False), unchecked="vectors")
 
     def inverse(self) -> Rotation:
         """R⁻¹ = q* (a unit quaternion's inverse is its conjugate; the matrix's is its transpose)."""
@@ -637,6 +755,27 @@ def _nonzero(v: Any, message: str) -> None:
     z = np.all(h == 0, axis=-1)
     if np.any(z):
         raise DegenerateInputError(message.format(format_indices(z)))
+
+
+def _host_quats(r: Rotation | None) -> Any:
+    """The quaternions of ``r`` as a float64 NumPy ``(n, 4)`` array (None stays None)."""
+    return None if r is None else np.asarray(_checks.to_numpy(r.wxyz), dtype=np.float64).reshape(-1, 4)
+
+
+def _short_euler(cls: Any, angles: Any, seq: str, frame: str, degrees: bool) -> Rotation:
+    """One or two axes: padded to a proper three-axis sequence whose missing angles are 0."""
+    s = seq.upper()
+    if any(c not in _AXES for c in s) or (len(s) == 2 and s[0] == s[1]):
+        raise ValueError(f"Expected `seq` of 1 to 3 axes from 'x', 'y', 'z', consecutive ones different, got {seq!r}")
+    a = _checks.float_array(angles, "angles", keep=False)
+    if len(s) == 1 and (a.ndim == 0 or a.shape[-1] != 1):
+        a = a[..., None]
+    if a.ndim == 0 or a.shape[-1] != len(s):
+        raise ShapeError(f"Expected `angles` to have shape (..., {len(s)}) for seq {seq!r}, got {tuple(a.shape)}")
+    other = "XYZ"[(_AXES[s[0]] + 1) % 3]
+    full = s + s[0] if len(s) == 2 else s + other + s
+    zeros = np.zeros((*a.shape[:-1], 3 - len(s)), dtype=a.dtype)
+    return cls.from_euler(np.concatenate([a, zeros], axis=-1), full, frame=frame, degrees=degrees)  # type: ignore[no-any-return]
 
 
 def _axes_of(axis: Any, ndim: int) -> tuple[int, ...]:

@@ -31,6 +31,7 @@ from xyzw.backend.pytree import pytree
 from xyzw.backend.values import Lazy, array_repr, close_elements, finite_floats, readonly, slot_setters
 from xyzw.errors import FrameMismatchError, NotARotationError, ShapeError, SingularMatrixError, XyzwError, format_indices
 from xyzw.kernels import affine as _aff
+from xyzw.kernels import lie as _lie
 from xyzw.kernels import num
 from xyzw.types import rotation as _rotation_module
 from xyzw.types.rotation import Rotation
@@ -623,6 +624,53 @@ class Transform(Lazy):
             has_t = bool(np.any(ht != 0))
             kind = K.ORTHOGONAL if refl else (K.RIGID if has_t else K.ROTATION)
         return Transform._trusted(out, kind, self.to, self.frm)
+
+    # --- the Lie group SE(3) of rigid transforms (docs/lie.md) ---------------------------------
+    @classmethod
+    def exp(cls, xi: Any) -> Transform:
+        """exp(ξ) for twists ξ = (v, ω) ``(..., 6)``, translation part first: [R, Jl(ω) v; 0 1], R = exp(ω)."""
+        a = _checks.float_array(xi, "xi", (6,), keep=False)
+        return cls._trusted(call(_lie.se3_exp, a, trailing=(4, 4)), K.RIGID)
+
+    def _require_rigid(self, what: str) -> None:
+        if self.kind not in (K.IDENTITY, K.TRANSLATION, K.ROTATION, K.RIGID):
+            raise NotARotationError(
+                f"{what} is defined for rigid transforms (SE(3)), got kind {self.kind.value}; "
+                "decompose() separates the scale and shear"
+            )
+
+    def log(self) -> Any:
+        """log(T) = (Jl(ω)⁻¹ t, ω) ``(..., 6)`` with ω = log R, θ in [0, π]; a transform that is not rigid
+        raises :class:`~xyzw.errors.NotARotationError`."""
+        self._require_rigid("Transform.log")
+        return call(_lie.se3_log, self.matrix, matrix=(True,))
+
+    def adjoint(self) -> Any:
+        """Ad(T) ``(..., 6, 6)`` = [[R, [t]× R], [0, R]] for ξ = (v, ω): T exp(ξ) T⁻¹ = exp(Ad(T) ξ)."""
+        self._require_rigid("Transform.adjoint")
+        return call(_lie.se3_adjoint, self.matrix, matrix=(True,), trailing=(6, 6))
+
+    def plus(self, delta: Any) -> Transform:
+        """T ⊕ δ = T @ exp(δ), δ = (v, ω) ``(..., 6)`` on the right (in the body frame)."""
+        self._require_rigid("Transform.plus")
+        out: Transform = self @ Transform.exp(delta)
+        return out.with_frames(self.to, self.frm)
+
+    def minus(self, other: Transform) -> Any:
+        """T ⊖ S = log(S⁻¹ @ T) ``(..., 6)``, so that S ⊕ (T ⊖ S) = T."""
+        if not isinstance(other, Transform):
+            raise TypeError(f"`other` of Transform.minus must be a Transform, got {type(other).__name__}")
+        self._require_rigid("Transform.minus")
+        other._require_rigid("Transform.minus")
+        return (other.inverse() @ self).log()
+
+    def interpolate(self, other: Transform, t: Any) -> Transform:
+        """The screw geodesic T @ exp(t · log(T⁻¹ @ other)) between rigid transforms; ``t`` broadcasts
+        with the batch (t = 0 gives T, t = 1 gives ``other``)."""
+        tt = _checks.float_array(t, "t")
+        d = other.minus(self)
+        step = d * (tt[..., None] if isinstance(tt, np.ndarray) else num.namespace(tt).expand_dims(tt, axis=-1))
+        return self.plus(step)
 
     def isclose(self, other: Transform, atol: float | None = None) -> Any:
         """Per element of the broadcast batch: every matrix entry agrees within ``atol`` (default 1e-12

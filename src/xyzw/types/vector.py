@@ -138,6 +138,17 @@ class _Triple(Lazy):
         tol = atol if atol is not None else (1e-5 if _checks.is_float32(self.array) else 1e-12)
         return close_elements(self.array, other.array, tol, 1, "self", "other")
 
+    # a plain array or number on the left of + or - (ndarray + v): refused, naming both types
+    def __radd__(self, other: Any) -> Any:
+        if _is_plain(other):
+            raise _plain_operand(other, "+", self)
+        return NotImplemented
+
+    def __rsub__(self, other: Any) -> Any:
+        if _is_plain(other):
+            raise _plain_operand(other, "-", self)
+        return NotImplemented
+
     def allclose(self, other: _Triple, atol: float | None = None) -> bool:
         """True when every component agrees within ``atol`` (default: 1e-12 float64, 1e-5 float32)."""
         return bool(np.all(self.isclose(other, atol)))
@@ -197,16 +208,6 @@ class Vector(_Triple):
             return Vector._trusted(apply_traced(_ADD, self, other), join_frames(self.frame, other.frame, "Vector + Vector"))
         if _is_plain(other):
             raise _plain_operand(self, "+", other)
-        return NotImplemented
-
-    def __radd__(self, other: Any) -> Any:
-        if _is_plain(other):
-            raise _plain_operand(other, "+", self)
-        return NotImplemented
-
-    def __rsub__(self, other: Any) -> Any:
-        if _is_plain(other):
-            raise _plain_operand(other, "-", self)
         return NotImplemented
 
     def __sub__(self, other: Any) -> Any:
@@ -325,14 +326,7 @@ class Point(_Triple):
         return NotImplemented
 
     def __radd__(self, other: Any) -> Any:
-        if _is_plain(other):
-            raise _plain_operand(other, "+", self)
-        return self.__add__(other)
-
-    def __rsub__(self, other: Any) -> Any:
-        if _is_plain(other):
-            raise _plain_operand(other, "-", self)
-        return NotImplemented
+        return _Triple.__radd__(self, other) if _is_plain(other) else self.__add__(other)
 
     def __sub__(self, other: Any) -> Any:
         if isinstance(other, Point):

@@ -1,0 +1,101 @@
+"""Wahba's problem on plain arrays: the rotation R with a ≈ R b for weighted pairs of vectors
+(``Rotation.align_vectors``; scipy's definitions of rssd and sensitivity).
+
+With B = Σ wᵢ aᵢ bᵢᵀ = U S Vᵀ, R = U diag(1, 1, ±1) Vᵀ (Kabsch: the sign makes R proper, and the last
+singular value takes it), rssd = √(Σ wᵢ ‖aᵢ − R bᵢ‖²) and the sensitivity is
+mean(w) / ζ · (κ I + B Bᵀ), ζ = (s₁ + s₂)(s₂ + s₃)(s₃ + s₁), κ = s₁s₂ + s₂s₃ + s₃s₁. One pair, or a pair of
+infinite weight, is aligned exactly (the shortest arc), and the others then only turn about it.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from xyzw.backend import checks as _checks
+from xyzw.backend.dispatch import call
+from xyzw.errors import DegenerateInputError, ShapeError, XyzwError
+from xyzw.kernels import quat as _q
+
+
+def _pairs(a: Any, b: Any, weights: Any) -> tuple[Any, Any, Any]:
+    aa = np.asarray(_checks.to_numpy(_checks.float_array(a, "a", (3,))), dtype=np.float64)
+    bb = np.asarray(_checks.to_numpy(_checks.float_array(b, "b", (3,))), dtype=np.float64)
+    aa, bb = np.atleast_2d(aa), np.atleast_2d(bb)
+    if aa.ndim != 2 or aa.shape != bb.shape:
+        raise ShapeError(f"Expected `a` and `b` of the same shape (N, 3) or (3,), got {np.shape(a)} and {np.shape(b)}")
+    n = len(aa)
+    if weights is None:
+        w = np.ones(n)
+    else:
+        w = np.asarray(_checks.to_numpy(_checks.float_array(weights, "weights", finite=False)), dtype=np.float64)
+        if w.ndim != 1 or len(w) != n:
+            raise ShapeError(f"Expected `weights` of shape ({n},), one per pair, got {w.shape}")
+        if np.isnan(w).any() or (w < 0).any():
+            raise XyzwError("`weights` must be non-negative (one may be +inf: that pair is then exact)")
+    return aa, bb, w
+
+
+def _quat_of_matrix(m: Any) -> Any:
+    return call(_q.from_matrix, m, matrix=(True,))
+
+
+def _exact_pair(a0: Any, b0: Any) -> Any:
+    """The shortest arc taking b₀ to a₀ (wxyz)."""
+    return np.asarray(call(_q.from_two_vectors, b0, a0, tol=1e-15))
+
+
+def _rotate(q: Any, v: Any) -> Any:
+    return np.asarray(call(_q.rotate, q, v))
+
+
+def align_vectors(a: Any, b: Any, weights: Any = None, *, return_sensitivity: bool = False) -> tuple[Any, ...]:
+    """(wxyz, rssd) or (wxyz, rssd, sensitivity) of the rotation with a ≈ R b (see the module docstring)."""
+    aa, bb, w = _pairs(a, b, weights)
+    n = len(aa)
+    inf = np.isinf(w)
+    if inf.sum() > 1:
+        raise XyzwError("only one weight may be infinite (that pair is aligned exactly)")
+    if n == 1 or inf.any():
+        if return_sensitivity:
+            raise XyzwError("the sensitivity is not defined with an infinite weight or with one pair of vectors")
+        i = int(np.argmax(inf)) if inf.any() else 0
+        na, nb = np.linalg.norm(aa[i]), np.linalg.norm(bb[i])
+        if na == 0 or nb == 0:
+            raise DegenerateInputError(f"cannot align a zero vector: `{'a' if na == 0 else 'b'}` is zero at index {i}")
+        q = _exact_pair(aa[i] / na, bb[i] / nb)
+        rest = np.arange(n) != i
+        if rest.any():
+            axis = aa[i] / na
+            c = _rotate(q, bb[rest])
+            sin_t = np.cross(c, aa[rest]) @ axis
+            cos_t = np.sum(c * aa[rest], axis=1) - (c @ axis) * (aa[rest] @ axis)
+            phi = np.arctan2(np.sum(w[rest] * sin_t), np.sum(w[rest] * cos_t))
+            q_sec = np.asarray(call(_q.from_rotvec, phi * axis))
+            q = np.asarray(call(_q.mul, q_sec, q))
+        finite_w = np.where(inf, 0.0, w)  # the exact pair counts 0 (one finite pair: its length mismatch)
+        rssd = float(np.sqrt(np.sum(finite_w * np.sum((aa - _rotate(q, bb)) ** 2, axis=1))))
+        return (q, rssd)
+    zero = (np.linalg.norm(aa, axis=1) == 0) | (np.linalg.norm(bb, axis=1) == 0)
+    if np.any(zero & (w > 0)):
+        which = "a" if np.any((np.linalg.norm(aa, axis=1) == 0) & (w > 0)) else "b"
+        raise DegenerateInputError(f"cannot align a zero vector: `{which}` is zero at index {int(np.argmax(zero & (w > 0)))}")
+    B = (w[:, None] * aa).T @ bb
+    u, s, vh = np.linalg.svd(B)
+    if np.linalg.det(u @ vh) < 0:
+        s[-1] = -s[-1]
+        u[:, -1] = -u[:, -1]
+    if not s[0] > 0:
+        raise DegenerateInputError("cannot align vectors whose `weights` are all zero")
+    if s[1] + s[2] <= 1e-16 * s[0] * 1e2:
+        raise DegenerateInputError("the rotation is not defined: the vectors of `a` and `b` are all collinear (one axis only)")
+    q = _quat_of_matrix(u @ vh)
+    ssd = float(np.sum(w * np.sum((aa - _rotate(q, bb)) ** 2, axis=1)))
+    rssd = float(np.sqrt(max(ssd, 0.0)))
+    if not return_sensitivity:
+        return (q, rssd)
+    zeta = (s[0] + s[1]) * (s[1] + s[2]) * (s[2] + s[0])
+    kappa = s[0] * s[1] + s[1] * s[2] + s[2] * s[0]
+    sensitivity = np.mean(w) / zeta * (kappa * np.eye(3) + B @ B.T)
+    return (q, rssd, sensitivity)

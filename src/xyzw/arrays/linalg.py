@@ -8,7 +8,7 @@ an element is singular when its 1-norm condition number exceeds
 
 >>> import numpy as np, xyzw as xw
 >>> xw.linalg.det(np.array([[2.0, 0.0], [0.0, 3.0]]))
-array(6.)
+np.float64(6.0)
 >>> xw.linalg.inverse(np.diag([2.0, 4.0, 5.0]))
 array([[0.5 , 0.  , 0.  ],
        [0.  , 0.25, 0.  ],

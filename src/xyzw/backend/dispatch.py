@@ -23,6 +23,7 @@ from xyzw.backend.values import (
 from xyzw.kernels.num import NONFINITE_OK
 
 _use = {"extension": True}
+_FLOAT64 = np.float64  # one value's scalar result, as NumPy's reductions give it
 
 
 def set_fused(enabled: bool) -> None:
@@ -106,7 +107,7 @@ def apply(kernel: Any, *values: Any, out: str = "vec", trailing: tuple[int, ...]
         if out == "vec":
             return res
         try:
-            return _NDARRAY((), _F64, _packer(1)(res))
+            return _FLOAT64(res)
         except (struct.error, TypeError):
             pass
     return call(kernel, *(v._arr for v in values), out=out, trailing=trailing, matrix=matrix, **params)
@@ -163,7 +164,7 @@ def call(kernel: Any, *arrays: Any, out: str = "vec", trailing: tuple[int, ...] 
                 _scalar(kernel, comps, params) if traced else kernel(*comps, **params))
             try:
                 if out == "scalar":
-                    return _NDARRAY((), _F64, _packer(1)(res))
+                    return _FLOAT64(res)
                 return _NDARRAY(trailing if trailing is not None else (len(res),), _F64, _packer(len(res))(*res))
             except (struct.error, TypeError):
                 pass  # a component that is not a number (broadcast by a parameter): the general path joins it

@@ -388,10 +388,13 @@ class Rotation(Lazy):
         if len(tags) > 1:
             raise FrameMismatchError(f"cannot concatenate rotations tagged with different frames: {sorted(tags, key=str)}")
         parts = [np.asarray(_checks.to_numpy(r.wxyz)).reshape(-1, 4) if r.shape == () else _checks.to_numpy(r.wxyz) for r in items]
-        if any(p.ndim != 2 for p in parts):
-            raise ShapeError("Rotation.concatenate joins single rotations and 1-d batches")
+        try:
+            joined = np.concatenate(parts, axis=0)
+        except ValueError:
+            shapes = ", ".join(str(r.shape) for r in items)
+            raise ShapeError(f"Rotation.concatenate joins batches along their first axis; the others must agree, got {shapes}") from None
         to, frm = tags.pop()
-        return cls._trusted(np.concatenate(parts, axis=0), to, frm)
+        return cls._trusted(readonly(joined), to, frm)
 
     @classmethod
     def from_euler(cls, angles: Any, seq: str, *, frame: str, degrees: bool = False) -> Rotation:
@@ -399,7 +402,7 @@ class Rotation(Lazy):
         angles in degrees (a_rad = a_deg · π/180); radians are the default.
 
         ``seq`` may also name one or two axes (``"Z"``, ``"XY"``), with angles ``(..., len(seq))`` (one
-        axis: ``(...)`` too): the rotations about them in the same order and frame."""
+        axis: a single number too): the rotations about them in the same order and frame."""
         if type(seq) is str and len(seq) in (1, 2):
             return _short_euler(cls, angles, seq, frame, degrees)
         if degrees is not False:
@@ -768,7 +771,7 @@ def _short_euler(cls: Any, angles: Any, seq: str, frame: str, degrees: bool) -> 
     if any(c not in _AXES for c in s) or (len(s) == 2 and s[0] == s[1]):
         raise ValueError(f"Expected `seq` of 1 to 3 axes from 'x', 'y', 'z', consecutive ones different, got {seq!r}")
     a = _checks.float_array(angles, "angles", keep=False)
-    if len(s) == 1 and (a.ndim == 0 or a.shape[-1] != 1):
+    if len(s) == 1 and a.ndim == 0:  # one angle about one axis; otherwise the last axis holds the angles
         a = a[..., None]
     if a.ndim == 0 or a.shape[-1] != len(s):
         raise ShapeError(f"Expected `angles` to have shape (..., {len(s)}) for seq {seq!r}, got {tuple(a.shape)}")

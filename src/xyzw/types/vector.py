@@ -13,7 +13,7 @@ Every value holds a batch: ``array`` has shape ``(*shape, 3)``.
 >>> xw.Point(1, 2, 3) - xw.Point(1, 0, 0)
 Vector([0., 2., 3.])
 >>> xw.Vector(3, 4, 0).norm()
-array(5.)
+np.float64(5.0)
 """
 
 from __future__ import annotations

@@ -252,3 +252,13 @@ def test_rotation_equality_is_q_or_minus_q():
     q = np.array([0.5, 0.5, -0.5, 0.5])
     assert xw.Rotation.from_quat_wxyz(q) == xw.Rotation.from_quat_wxyz(-q)
     assert xw.Quaternion.from_wxyz(q) != xw.Quaternion.from_wxyz(-q)  # as quaternions they differ
+
+
+def test_twists_put_the_translation_first_and_perturb_on_the_right():
+    """ξ = (v, ω): exp((v, 0)) = T(v); X ⊕ δ = X · exp(δ) (right, body frame); X ⊖ Y = log(Y⁻¹ X)."""
+    v = np.array([1.0, -2.0, 0.5])
+    assert xw.Transform.exp(np.concatenate([v, np.zeros(3)])).allclose(xw.Transform.from_translation(v), atol=1e-15)
+    assert xw.Transform.exp(np.array([0, 0, 0, 0, 0, 0.3])).allclose(xw.Transform.from_rotation_z(0.3), atol=1e-15)
+    R, d = xw.Rotation.about_x(0.4), np.array([0.0, 0.1, 0.0])
+    assert R.plus(d).allclose(R @ xw.Rotation.exp(d), atol=1e-15)
+    np.testing.assert_allclose(R.plus(d).minus(R), d, atol=1e-15)

@@ -70,10 +70,11 @@ def _dicyclic(n: int, axis: int) -> Any:
     return np.concatenate([turns, flips])
 
 
-def group_xyzw(group: str, axis: str = "Z") -> Any:
+def group_xyzw(name: str, axis: str = "Z") -> Any:
     """The quaternions (x, y, z, w) of the group ``"I"``, ``"O"``, ``"T"``, ``"Cn"`` or ``"Dn"``."""
+    group = name
     if not isinstance(group, str):
-        raise TypeError(f"`group` must be a string ('I', 'O', 'T', 'Cn' or 'Dn'), got {type(group).__name__}")
+        raise TypeError(f"`name` must be a string ('I', 'O', 'T', 'Cn' or 'Dn'), got {type(group).__name__}")
     if not isinstance(axis, str) or axis.upper() not in ("X", "Y", "Z"):
         raise XyzwError(f"`axis` must be one of 'X', 'Y', 'Z' (any case), got {axis!r}")
     ax = "XYZ".index(axis.upper())
@@ -82,9 +83,9 @@ def group_xyzw(group: str, axis: str = "Z") -> Any:
     if group[:1] in ("C", "D") and group[1:].isdigit():
         n = int(group[1:])
         if n < 1:
-            raise XyzwError(f"the order of `group` must be positive, got {group!r}")
+            raise XyzwError(f"the order of group `name` must be positive, got {group!r}")
         return _cyclic(n, ax) if group[0] == "C" else _dicyclic(n, ax)
-    raise XyzwError(f"`group` must be one of 'I', 'O', 'T', 'Dn', 'Cn' (n a positive integer), got {group!r}")
+    raise XyzwError(f"`name` must be one of 'I', 'O', 'T', 'Dn', 'Cn' (n a positive integer), got {group!r}")
 
 
 def reduce_wxyz(p: Any, left: Any, right: Any) -> tuple[Any, Any, Any]:

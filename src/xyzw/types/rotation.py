@@ -347,12 +347,12 @@ class Rotation(Lazy):
         return readonly(out * (180.0 / np.pi) if degrees else out)
 
     @classmethod
-    def create_group(cls, group: str, axis: str = "Z") -> Rotation:
+    def create_group(cls, name: str, axis: str = "Z") -> Rotation:
         """The rotation group ``"I"`` (icosahedral, 60), ``"O"`` (octahedral, 24), ``"T"`` (tetrahedral, 12),
         ``"Cn"`` (cyclic, about ``axis``) or ``"Dn"`` (dihedral), as a 1-d batch in scipy's order."""
         from xyzw.arrays import groups
 
-        return cls.from_quat_xyzw(groups.group_xyzw(group, axis))
+        return cls.from_quat_xyzw(groups.group_xyzw(name, axis))
 
     def reduce(self, left: Rotation | None = None, right: Rotation | None = None, *, return_indices: bool = False) -> Any:
         """q = l @ self @ r with l from ``left`` and r from ``right`` (groups; None: the identity) chosen so

@@ -239,9 +239,7 @@ class Transform(Lazy):
         A scalar ``s`` must be given as a number or a ``(...,)`` array with a
         trailing axis of 1 or 3 to mean per-axis factors.
         """
-        a = _checks.float_array(s, "s")
-        if a.ndim == 0 or a.shape[-1] != 3:
-            a = readonly(np.stack([a, a, a], axis=-1)) if isinstance(a, np.ndarray) else _stack3(a)
+        a = _scale_factors(s, "s")
         return cls._trusted(call(_aff.scaling, a, trailing=(4, 4)), K.SCALE)
 
     @classmethod
@@ -311,9 +309,7 @@ class Transform(Lazy):
         the batch shapes broadcast. With a Rotation the matrix is made in one pass."""
         if rotation is None or isinstance(rotation, Rotation):
             t = plain3(translation, "translation")
-            sc = _checks.float_array(scale, "scale")
-            if sc.ndim == 0 or sc.shape[-1] != 3:
-                sc = readonly(np.stack([sc, sc, sc], axis=-1)) if isinstance(sc, np.ndarray) else _stack3(sc)
+            sc = _scale_factors(scale, "scale")
             q = rotation.wxyz if rotation is not None else np.array([1.0, 0.0, 0.0, 0.0], dtype=t.dtype)
             _checks.broadcast_batch(translation=tuple(t.shape[:-1]), rotation=tuple(q.shape[:-1]), scale=tuple(sc.shape[:-1]))
             m = call(_aff.from_trs, t, q, sc, trailing=(4, 4))
@@ -781,6 +777,14 @@ def _infer_kind(m: Any) -> TransformKind:
     if np.all((c.uniform_scale | c.rigid) & ~c.reflection & ~c.skew):
         return K.SIMILARITY
     return K.AFFINE
+
+
+def _scale_factors(s: Any, name: str) -> Any:
+    """Scale factors ``(..., 3)`` from a number or ``(...)`` (uniform) or ``(..., 3)`` (per axis)."""
+    a = _checks.float_array(s, name)
+    if a.ndim == 0 or a.shape[-1] != 3:
+        a = readonly(np.stack([a, a, a], axis=-1)) if isinstance(a, np.ndarray) else _stack3(a)
+    return a
 
 
 def _stack_last(parts: list[Any]) -> Any:

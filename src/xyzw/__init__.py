@@ -91,6 +91,8 @@ for _name, _target in _PUBLIC_MODULES.items():
 def __getattr__(name: str) -> Any:
     if name in _PUBLIC_MODULES:
         return importlib.import_module(f"{__name__}.{name}")
+    if name == "explore":  # the explorer's notebook twin, loaded on first use (ipywidgets only then)
+        return importlib.import_module("xyzw.apps.explore").explore
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 

@@ -134,7 +134,21 @@ def build_parser() -> argparse.ArgumentParser:
     e.add_argument("expression")
     e.add_argument("--latex", action="store_true")
     _unit_flags(e, "angles without a unit are degrees")
+
+    x = sub.add_parser("explore", help="open the interactive explorer in the browser (a local page on 127.0.0.1; extra `explore`)")
+    x.add_argument("--port", type=_port, default=8765, help="port on 127.0.0.1 (default 8765)")
+    x.add_argument("--no-browser", action="store_true", help="serve the page without opening a browser")
     return p
+
+
+def _port(text: str) -> int:
+    try:
+        port = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a port number 1-65535, got {text!r}") from None
+    if not 0 < port < 65536:
+        raise argparse.ArgumentTypeError(f"expected a port number 1-65535, got {port}")
+    return port
 
 
 def _version() -> str:
@@ -224,6 +238,8 @@ def _run(args: argparse.Namespace) -> int:
             _render(args)
         elif args.command == "explain":
             _explain(args)
+        elif args.command == "explore":
+            _explore(args)
         return 0
     except KeyboardInterrupt:
         print(f"xyzw {args.command}: interrupted", file=sys.stderr)
@@ -237,6 +253,21 @@ def _run(args: argparse.Namespace) -> int:
         msg = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
         print(f"xyzw {args.command}: error: {msg}", file=sys.stderr)
         return 1
+
+
+# --- explore ------------------------------------------------------------------------------------
+def _explore(args: argparse.Namespace) -> None:
+    import socket
+
+    from xyzw.apps.explore import server
+
+    server.require()
+    with socket.socket() as probe:  # a port in use is one line, not the server's traceback
+        try:
+            probe.bind((server.HOST, args.port))
+        except OSError as exc:
+            raise CliError(f"cannot listen on {server.HOST}:{args.port}: {exc.strerror or exc}; choose another with --port") from None
+    server.serve(args.port, open_browser=not args.no_browser)
 
 
 # --- convert ------------------------------------------------------------------------------------

@@ -76,7 +76,7 @@ def server_log(proc: Any) -> str:
 
 
 @contextlib.contextmanager
-def chromium(width: int = 1500, height: int = 1000) -> Iterator[Any]:
+def chromium(width: int = 1500, height: int = 3200) -> Iterator[Any]:
     from selenium import webdriver
     from selenium.webdriver.chrome.service import Service
 

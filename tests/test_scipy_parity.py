@@ -150,3 +150,42 @@ def test_rotation_spline_matches_scipy(n):
     np.testing.assert_allclose(ours(x, 1), ref(x, 1), atol=1e-12)
     np.testing.assert_allclose(ours(x, 2), ref(x, 2), atol=1e-11)
     assert ours(float(times[1])).shape == ()
+
+
+def _axis_sets(n):
+    """n sets of Davenport axes (n₁ ⊥ n₂ ⊥ n₃, n₃ = n₁ for half of them)."""
+    out = []
+    for _ in range(n):
+        Q = S.Rotation.random(rng=rng).as_matrix()
+        out.append(np.stack([Q[:, 0], Q[:, 1], Q[:, 0] if rng.random() < 0.5 else Q[:, 2]]))
+    return np.array(out)
+
+
+@pytest.mark.parametrize("frame", ["intrinsic", "extrinsic"])
+def test_davenport_with_a_batch_of_axes_matches_scipy(frame):
+    axes = _axis_sets(20)
+    angles = rng.uniform(-3, 3, (20, 3))
+    angles[:, 1] = rng.uniform(0.1, 3.0, 20)
+    R = xw.Rotation.from_davenport(axes, angles, frame=frame)
+    s = S.Rotation.from_davenport(axes, frame, angles)
+    assert _angle(R, s) < 1e-14
+    np.testing.assert_allclose(R.as_davenport(axes, frame=frame), s.as_davenport(axes, frame), atol=1e-12)
+    # one set of axes for many rotations, and many sets for one rotation, broadcast as batches do
+    assert R.as_davenport(axes[0], frame=frame).shape == (20, 3)
+    assert R[0].as_davenport(axes, frame=frame).shape == (20, 3)
+    with pytest.raises(xw.ShapeError, match="`axes` \\(4,\\)"):
+        R.as_davenport(axes[:4], frame=frame)
+
+
+def test_float32_in_float32_out():
+    f = np.float32
+    a, b = rng.normal(size=(6, 3)).astype(f), rng.normal(size=(6, 3)).astype(f)
+    r, _, sens = xw.Rotation.align_vectors(a, b, return_sensitivity=True)
+    assert r.as_quat_wxyz().dtype == f and sens.dtype == f
+    d = xw.Rotation.from_davenport(np.eye(3), np.zeros((2, 3), f), frame="intrinsic")
+    assert d.as_quat_wxyz().dtype == f and d.as_davenport(np.eye(3), frame="intrinsic").dtype == f
+    spline = xw.RotationSpline(np.arange(4, dtype=f), xw.Rotation.random((4,), rng=rng, dtype=f))
+    assert spline(np.array([0.5, 1.5], f)).as_quat_wxyz().dtype == f
+    assert spline(0.5, order=1).dtype == f and spline(0.5, order=2).dtype == f
+    slerp = xw.Slerp(np.arange(3, dtype=f), xw.Rotation.random((3,), rng=rng, dtype=f))
+    assert slerp(np.array([0.5], f)).as_quat_wxyz().dtype == f

@@ -51,7 +51,15 @@ def _rotate(q: Any, v: Any) -> Any:
 
 
 def align_vectors(a: Any, b: Any, weights: Any = None, *, return_sensitivity: bool = False) -> tuple[Any, ...]:
-    """(wxyz, rssd) or (wxyz, rssd, sensitivity) of the rotation with a ≈ R b (see the module docstring)."""
+    """(wxyz, rssd) or (wxyz, rssd, sensitivity) of the rotation with a ≈ R b (see the module docstring).
+
+    It is solved in float64; float32 vectors (both ``a`` and ``b``) give a float32 rotation and sensitivity."""
+    dtype = np.result_type(_checks.float_array(a, "a", (3,)).dtype, _checks.float_array(b, "b", (3,)).dtype)
+    out = _align(a, b, weights, return_sensitivity)
+    return tuple(np.asarray(x).astype(dtype, copy=False) if isinstance(x, np.ndarray) else x for x in out)
+
+
+def _align(a: Any, b: Any, weights: Any, return_sensitivity: bool) -> tuple[Any, ...]:
     aa, bb, w = _pairs(a, b, weights)
     n = len(aa)
     inf = np.isinf(w)

@@ -21,16 +21,18 @@ _LOCK = 1e-7
 
 
 def unit_axes(axes: Any, n: int | None = None) -> Any:
-    """Axes ``(k, 3)`` normalised, k = 1..3, consecutive ones orthogonal (to 1e-7)."""
+    """Axes ``(..., k, 3)`` normalised, k = 1..3, consecutive ones orthogonal (to 1e-7); a batch of axis
+    sets broadcasts against the angles' or the rotations' batch."""
     a = np.atleast_2d(np.asarray(_checks.to_numpy(_checks.float_array(axes, "axes", (3,))), dtype=np.float64))
-    if a.ndim != 2 or not 1 <= len(a) <= 3 or (n is not None and len(a) != n):
-        want = f"({n}, 3)" if n is not None else "(k, 3) with k = 1, 2 or 3"
+    k = a.shape[-2]
+    if not 1 <= k <= 3 or (n is not None and k != n):
+        want = f"(..., {n}, 3)" if n is not None else "(..., k, 3) with k = 1, 2 or 3"
         raise ShapeError(f"Expected `axes` of shape {want}, got {np.shape(axes)}")
-    norms = np.linalg.norm(a, axis=1, keepdims=True)
+    norms = np.linalg.norm(a, axis=-1, keepdims=True)
     if np.any(norms == 0):
         raise XyzwError("`axes` must be non-zero vectors")
     a = a / norms
-    if len(a) > 1 and np.any(np.abs(np.sum(a[:-1] * a[1:], axis=1)) > _LOCK):
+    if k > 1 and np.any(np.abs(np.sum(a[..., :-1, :] * a[..., 1:, :], axis=-1)) > _LOCK):
         raise XyzwError("consecutive `axes` must be orthogonal")
     return a
 
@@ -38,32 +40,39 @@ def unit_axes(axes: Any, n: int | None = None) -> Any:
 def from_davenport(axes: Any, angles: Any, intrinsic: bool) -> Any:
     """The unit quaternions (wxyz) of Davenport angles ``(..., k)`` about ``axes`` ``(k, 3)``."""
     ax = unit_axes(axes)
-    ang = np.asarray(_checks.to_numpy(_checks.float_array(angles, "angles")), dtype=np.float64)
-    if len(ax) == 1 and (ang.ndim == 0 or ang.shape[-1] != 1):
+    given = np.asarray(_checks.to_numpy(_checks.float_array(angles, "angles")))
+    ang = given.astype(np.float64)
+    k = ax.shape[-2]
+    if k == 1 and (ang.ndim == 0 or ang.shape[-1] != 1):
         ang = ang[..., None]
-    if ang.ndim == 0 or ang.shape[-1] != len(ax):
-        raise ShapeError(f"Expected `angles` of shape (..., {len(ax)}), one per axis, got {ang.shape}")
-    q = np.broadcast_to(np.array([1.0, 0.0, 0.0, 0.0]), (*ang.shape[:-1], 4))
-    for i in range(len(ax)):
-        qi = call(_q.from_rotvec, ang[..., i, None] * ax[i])
+    if ang.ndim == 0 or ang.shape[-1] != k:
+        raise ShapeError(f"Expected `angles` of shape (..., {k}), one per axis, got {ang.shape}")
+    batch = _checks.broadcast_batch(axes=ax.shape[:-2], angles=ang.shape[:-1])
+    q = np.broadcast_to(np.array([1.0, 0.0, 0.0, 0.0]), (*batch, 4))
+    for i in range(k):
+        qi = call(_q.from_rotvec, np.broadcast_to(ang[..., i, None] * ax[..., i, :], (*batch, 3)))
         q = call(_q.mul, q, qi) if intrinsic else call(_q.mul, qi, q)
-    return q
+    return np.asarray(q).astype(given.dtype, copy=False)  # float32 angles give float32 rotations
 
 
 def as_davenport(wxyz: Any, axes: Any, intrinsic: bool) -> Any:
     """Davenport angles ``(..., 3)`` of unit quaternions about three ``axes``."""
-    n1, n2, n3 = unit_axes(axes, 3)
-    q = np.asarray(_checks.to_numpy(wxyz), dtype=np.float64)
+    ax = unit_axes(axes, 3)
+    n1, n2, n3 = ax[..., 0, :], ax[..., 1, :], ax[..., 2, :]
+    given = np.asarray(_checks.to_numpy(wxyz))
+    batch = _checks.broadcast_batch(rotations=given.shape[:-1], axes=ax.shape[:-2])
+    q = np.broadcast_to(given.astype(np.float64), (*batch, 4))
     if intrinsic:  # the method is for extrinsic angles: reverse the axes, then the angles
         n1, n3 = n3, n1
     cross = np.cross(n1, n2)
-    lamb = np.arctan2(n3 @ cross, n3 @ n1)
+    lamb = np.arctan2(np.sum(n3 * cross, axis=-1), np.sum(n3 * n1, axis=-1))
     flip = lamb < 0  # the other set of angles, compatible with the Euler ranges
-    if flip:
-        n2, lamb, cross = -n2, -lamb, -cross
-    q_lamb = np.array([np.cos(lamb / 2), *(np.sin(lamb / 2) * n2)])
+    sign = np.where(flip, -1.0, 1.0)[..., None]
+    n2, lamb, cross = sign * n2, np.abs(lamb), sign * cross
+    q_lamb = np.concatenate([np.cos(lamb / 2)[..., None], np.sin(lamb / 2)[..., None] * n2], axis=-1)
     t = np.asarray(call(_q.mul, np.broadcast_to(q_lamb, q.shape), q))
-    a, b, c, d = t[..., 0], t[..., 1:] @ n1, t[..., 1:] @ n2, t[..., 1:] @ cross
+    v = t[..., 1:]
+    a, b, c, d = t[..., 0], np.sum(v * n1, axis=-1), np.sum(v * n2, axis=-1), np.sum(v * cross, axis=-1)
     half_sum, half_diff = np.arctan2(b, a), np.arctan2(d, c)
     mid = 2 * np.arctan2(np.hypot(c, d), np.hypot(a, b))
     first, third = (2, 0) if intrinsic else (0, 2)
@@ -75,6 +84,5 @@ def as_davenport(wxyz: Any, axes: Any, intrinsic: bool) -> Any:
     out[..., first] = np.where(regular, half_sum - half_diff, out[..., first])
     out[..., third] = np.where(regular, half_sum + half_diff, out[..., third])
     out[..., 1] -= lamb
-    if flip:
-        out[..., 1] = -out[..., 1]
-    return (out + np.pi) % (2 * np.pi) - np.pi
+    out[..., 1] = np.where(flip, -out[..., 1], out[..., 1])
+    return ((out + np.pi) % (2 * np.pi) - np.pi).astype(given.dtype, copy=False)

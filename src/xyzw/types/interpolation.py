@@ -151,6 +151,7 @@ class RotationSpline:
         ])  # fmt: skip
         self.times = t
         self.rotations = rotations
+        self._dtype = np.asarray(_checks.to_numpy(rotations.wxyz)).dtype  # float32 keyframes: float32 out
 
     def _solve_for_rates(self, dt: Any, rates: Any, rotvecs: Any) -> tuple[Any, Any]:
         first = rates[0].copy()
@@ -186,10 +187,11 @@ class RotationSpline:
         c0, c1, c2 = self._c[0][i], self._c[1][i], self._c[2][i]
         p = ((c0 * tau + c1) * tau + c2) * tau
         if order == 0:
-            out: Any = self.rotations[i] @ Rotation.from_rotvec(p)
+            out: Any = self.rotations[i] @ Rotation.from_rotvec(p.astype(self._dtype, copy=False))
             return out[0] if single else out
         p1 = (3 * c0 * tau + 2 * c1) * tau + c2
         rate = np.einsum("ijk,ik->ij", _rotvec_dot_to_rate(p), p1 if order == 1 else 6 * c0 * tau + 2 * c1)
         if order == 2:
             rate = rate + _acceleration_nonlinear(p, p1)
+        rate = rate.astype(self._dtype, copy=False)
         return rate[0] if single else rate

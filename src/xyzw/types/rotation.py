@@ -328,8 +328,9 @@ class Rotation(Lazy):
 
     @classmethod
     def from_davenport(cls, axes: Any, angles: Any, *, frame: str, degrees: bool = False) -> Rotation:
-        """Rotations about three (or fewer) axes ``(k, 3)``, consecutive ones orthogonal, by ``angles``
-        ``(..., k)``: intrinsic R = R₁(a₁) R₂(a₂) R₃(a₃), extrinsic R = R₃(a₃) R₂(a₂) R₁(a₁)."""
+        """Rotations about three (or fewer) axes ``(..., k, 3)``, consecutive ones orthogonal, by ``angles``
+        ``(..., k)``: intrinsic R = R₁(a₁) R₂(a₂) R₃(a₃), extrinsic R = R₃(a₃) R₂(a₂) R₁(a₁). A batch of axis
+        sets broadcasts with the angles' batch; float32 angles give float32 rotations."""
         from xyzw.arrays import davenport
 
         f = parse_frame(frame)
@@ -338,8 +339,8 @@ class Rotation(Lazy):
         return cls._trusted(readonly(np.asarray(davenport.from_davenport(axes, ang, f == "intrinsic"))))
 
     def as_davenport(self, axes: Any, *, frame: str, degrees: bool = False) -> Any:
-        """The Davenport angles ``(..., 3)`` about ``axes`` ``(3, 3)`` (see :meth:`from_davenport`); at gimbal
-        lock the third is 0."""
+        """The Davenport angles ``(..., 3)`` about ``axes`` ``(..., 3, 3)`` (see :meth:`from_davenport`; a batch
+        of axis sets broadcasts with the rotations' batch); at gimbal lock the third is 0."""
         from xyzw.arrays import davenport
 
         f = parse_frame(frame)

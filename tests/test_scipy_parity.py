@@ -189,3 +189,50 @@ def test_float32_in_float32_out():
     assert spline(0.5, order=1).dtype == f and spline(0.5, order=2).dtype == f
     slerp = xw.Slerp(np.arange(3, dtype=f), xw.Rotation.random((3,), rng=rng, dtype=f))
     assert slerp(np.array([0.5], f)).as_quat_wxyz().dtype == f
+
+
+@pytest.mark.parametrize(
+    ("call", "exc", "phrase"),
+    [
+        (lambda: xw.Rotation.identity(shape=2.5), ValueError, "`shape` must be an int or a tuple of ints"),
+        (lambda: xw.Rotation.identity(shape=2.5), TypeError, "`shape` must be an int"),
+        (lambda: xw.Rotation.create_group(3), ValueError, "must be a string"),
+        (lambda: xw.Rotation.create_group("C0"), ValueError, "Group order must be positive"),
+        (lambda: xw.Rotation.identity()[0], TypeError, "not subscriptable"),
+        (lambda: xw.Rotation.identity()[0], IndexError, "not subscriptable"),
+        (lambda: len(xw.Rotation.identity()), TypeError, "Single rotation has no len()"),
+        (lambda: xw.Rotation.identity(2).__setitem__(0, xw.Rotation.identity()), TypeError, "Rotation object"),
+        (lambda: xw.Rotation.identity().__setitem__(0, xw.Rotation.identity()), TypeError, "not subscriptable"),
+        (lambda: xw.Rotation.from_euler([0, 1], "X", frame="intrinsic"), ValueError, "Expected last dimension of `angles` to"),
+        (lambda: xw.Rotation.from_euler([1], "XYZ", frame="intrinsic"), ValueError, "Expected last dimension of `angles` to"),
+        (lambda: xw.Rotation.from_davenport([1, 0, 0], [0, 1], frame="extrinsic"), ValueError, "Expected `angles`"),
+        (lambda: xw.Rotation.identity(0).mean(), ValueError, "Mean of an empty rotation set is undefined"),
+        (lambda: xw.Rotation.identity((2, 2)).mean(axis="0"), ValueError, "`axis` must be None, int, or tuple of ints"),
+        (lambda: xw.Rotation.identity((2, 2)).mean(axis=3), ValueError, "axis .* is out of bounds"),
+        (lambda: xw.Rotation.identity(2).angle_to(xw.Rotation.identity(3)), ValueError, "Expected broadcastable shapes in both rotations"),
+        (lambda: xw.Rotation.identity(2).apply(np.zeros(2)), ValueError, "Expected input of shape"),
+        (lambda: xw.Rotation.align_vectors([1, 2, 3, 4], [1, 2, 3]), ValueError, "Expected input `a` to have shape"),
+        (lambda: xw.Rotation.align_vectors([[1, 2, 3], [4, 5, 6]], [[1, 2, 3]]), ValueError, "Expected inputs `a` and `b` to have same shapes"),
+        (lambda: xw.Rotation.align_vectors([[1, 2, 3]], [[1, 2, 3]], [[1]]), ValueError, "Expected `weights` to be 1 dimensional"),
+        (lambda: xw.Rotation.align_vectors([[1, 2, 3]], [[1, 2, 3]], [1, 2]), ValueError, "Expected `weights` to have number of values"),
+        (lambda: xw.Rotation.align_vectors([[1, 2, 3]], [[1, 2, 3]], [-1]), ValueError, "`weights` may not contain negative values"),
+        (lambda: xw.Rotation.align_vectors([[1, 0, 0], [0, 1, 0]], [[1, 0, 0], [0, 1, 0]], [np.inf, np.inf]), ValueError,
+         "Only one infinite weight is allowed"),
+        (lambda: xw.Slerp([1], xw.Rotation.identity(1)), ValueError, "must be a sequence of at least 2 rotations"),
+        (lambda: xw.Slerp([1, 2], xw.Rotation.identity((2, 2))), ValueError, "Rotations with more than 1 leading"),
+        (lambda: xw.Slerp([[0], [1]], xw.Rotation.identity(2)), ValueError, "times to be specified in a 1 dimensional array"),
+        (lambda: xw.Slerp([0, 1, 2], xw.Rotation.identity(2)), ValueError, "number of rotations to be equal to number of timestamps"),
+        (lambda: xw.Slerp([1, 0], xw.Rotation.identity(2)), ValueError, "strictly increasing order"),
+    ],
+)  # fmt: skip
+def test_errors_carry_scipys_phrases(call, exc, phrase):
+    """The phrases scipy's own tests match, where xyzw's argument is the same one: a names-only adapter over
+    xyzw then sees the error it expects (the messages still name the argument, the expected and the actual)."""
+    with pytest.raises(exc, match=phrase):
+        call()
+
+
+def test_a_single_rotation_is_true_and_axes_named_twice_reduce_once():
+    assert bool(xw.Rotation.identity())
+    r = xw.Rotation.random((4,), rng=rng)
+    assert r.mean(axis=(0, -1)).allclose(r.mean())

@@ -10,7 +10,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from tests import explorer_browser as eb  # noqa: E402
+from tests import explorer_browser as eb
 
 SHOTS = {
     "explore-orientation.png": ("orientation-section", [("heading", "35"), ("pitch", "-20"), ("bank", "25")]),

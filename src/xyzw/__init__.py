@@ -19,10 +19,12 @@ from typing import Any
 from xyzw.arrays import basis, linalg, vec
 from xyzw.backend.dispatch import set_fused
 from xyzw.errors import (
+    ArgumentTypeError,
     DegenerateInputError,
     FrameMismatchError,
     NonFiniteError,
     NotARotationError,
+    NotSubscriptableError,
     PointAtInfinityError,
     ResourceLimitError,
     ShapeError,
@@ -104,6 +106,7 @@ if "jax" in __import__("sys").modules:  # values as pytrees from the start (othe
     _register_jax()
 
 __all__ = [
+    "ArgumentTypeError",
     "Camera",
     "Decomposition",
     "DegenerateInputError",
@@ -115,6 +118,7 @@ __all__ = [
     "NonFiniteError",
     "Normal",
     "NotARotationError",
+    "NotSubscriptableError",
     "Point",
     "PointAtInfinityError",
     "Projection",

@@ -11,10 +11,12 @@ from __future__ import annotations
 import numpy as np
 
 __all__ = [
+    "ArgumentTypeError",
     "DegenerateInputError",
     "FrameMismatchError",
     "NonFiniteError",
     "NotARotationError",
+    "NotSubscriptableError",
     "PointAtInfinityError",
     "ResourceLimitError",
     "ShapeError",
@@ -53,6 +55,16 @@ class FrameMismatchError(XyzwError):
 
 class PointAtInfinityError(XyzwError):
     """A homogeneous coordinate with w = 0 was divided by w."""
+
+
+class ArgumentTypeError(XyzwError, TypeError):
+    """An argument of the wrong type where a value of one kind is expected (a float for a shape, a number for
+    a group's name): a ``TypeError``, and also a ``ValueError`` as scipy raises for these."""
+
+
+class NotSubscriptableError(TypeError, IndexError):
+    """Indexing a single value (batch shape ``()``): a ``TypeError`` as for any object that is not
+    subscriptable, and also the ``IndexError`` NumPy raises for a 0-d array."""
 
 
 class ResourceLimitError(XyzwError):

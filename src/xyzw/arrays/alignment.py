@@ -19,21 +19,32 @@ from xyzw.errors import DegenerateInputError, ShapeError, XyzwError
 from xyzw.kernels import quat as _q
 
 
+def _pair_array(x: Any, name: str) -> Any:
+    """One side of the pairs, float64 ``(N, 3)`` or ``(3,)``."""
+    try:
+        arr = _checks.float_array(x, name, (3,))
+    except ShapeError:
+        arr = None
+    if arr is None or np.ndim(arr) > 2:
+        raise ShapeError(f"Expected input `{name}` to have shape (N, 3) or (3,), got {np.shape(x)}")
+    return np.asarray(_checks.to_numpy(arr), dtype=np.float64)
+
+
 def _pairs(a: Any, b: Any, weights: Any) -> tuple[Any, Any, Any]:
-    aa = np.asarray(_checks.to_numpy(_checks.float_array(a, "a", (3,))), dtype=np.float64)
-    bb = np.asarray(_checks.to_numpy(_checks.float_array(b, "b", (3,))), dtype=np.float64)
-    aa, bb = np.atleast_2d(aa), np.atleast_2d(bb)
-    if aa.ndim != 2 or aa.shape != bb.shape:
-        raise ShapeError(f"Expected `a` and `b` of the same shape (N, 3) or (3,), got {np.shape(a)} and {np.shape(b)}")
+    aa, bb = (np.atleast_2d(_pair_array(x, name)) for x, name in ((a, "a"), (b, "b")))
+    if aa.shape != bb.shape:
+        raise ShapeError(f"Expected inputs `a` and `b` to have same shapes (N, 3) or (3,), got {np.shape(a)} and {np.shape(b)}")
     n = len(aa)
     if weights is None:
         w = np.ones(n)
     else:
         w = np.asarray(_checks.to_numpy(_checks.float_array(weights, "weights", finite=False)), dtype=np.float64)
-        if w.ndim != 1 or len(w) != n:
-            raise ShapeError(f"Expected `weights` of shape ({n},), one per pair, got {w.shape}")
+        if w.ndim != 1:
+            raise ShapeError(f"Expected `weights` to be 1 dimensional, one per pair, got shape {w.shape}")
+        if len(w) != n:
+            raise ShapeError(f"Expected `weights` to have number of values equal to the number of pairs ({n}), got {len(w)}")
         if np.isnan(w).any() or (w < 0).any():
-            raise XyzwError("`weights` must be non-negative (one may be +inf: that pair is then exact)")
+            raise XyzwError("`weights` may not contain negative values or NaN (one may be +inf: that pair is then exact)")
     return aa, bb, w
 
 
@@ -54,8 +65,8 @@ def align_vectors(a: Any, b: Any, weights: Any = None, *, return_sensitivity: bo
     """(wxyz, rssd) or (wxyz, rssd, sensitivity) of the rotation with a ≈ R b (see the module docstring).
 
     It is solved in float64; float32 vectors (both ``a`` and ``b``) give a float32 rotation and sensitivity."""
-    dtype = np.result_type(_checks.float_array(a, "a", (3,)).dtype, _checks.float_array(b, "b", (3,)).dtype)
     out = _align(a, b, weights, return_sensitivity)
+    dtype = np.result_type(_checks.float_array(a, "a", (3,)).dtype, _checks.float_array(b, "b", (3,)).dtype)
     return tuple(np.asarray(x).astype(dtype, copy=False) if isinstance(x, np.ndarray) else x for x in out)
 
 
@@ -64,7 +75,7 @@ def _align(a: Any, b: Any, weights: Any, return_sensitivity: bool) -> tuple[Any,
     n = len(aa)
     inf = np.isinf(w)
     if inf.sum() > 1:
-        raise XyzwError("only one weight may be infinite (that pair is aligned exactly)")
+        raise XyzwError("Only one infinite weight is allowed: that pair is aligned exactly, `weights` has more")
     if n == 1 or inf.any():
         if return_sensitivity:
             raise XyzwError("the sensitivity is not defined with an infinite weight or with one pair of vectors")

@@ -43,8 +43,8 @@ def from_davenport(axes: Any, angles: Any, intrinsic: bool) -> Any:
     given = np.asarray(_checks.to_numpy(_checks.float_array(angles, "angles")))
     ang = given.astype(np.float64)
     k = ax.shape[-2]
-    if k == 1 and (ang.ndim == 0 or ang.shape[-1] != 1):
-        ang = ang[..., None]
+    if k == 1 and ang.ndim == 0:  # one axis, one angle; (N,) angles for one axis are refused, as in scipy
+        ang = ang[None]
     if ang.ndim == 0 or ang.shape[-1] != k:
         raise ShapeError(f"Expected `angles` of shape (..., {k}), one per axis, got {ang.shape}")
     batch = _checks.broadcast_batch(axes=ax.shape[:-2], angles=ang.shape[:-1])

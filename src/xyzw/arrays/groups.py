@@ -10,7 +10,7 @@ from typing import Any
 
 import numpy as np
 
-from xyzw.errors import XyzwError
+from xyzw.errors import ArgumentTypeError, XyzwError
 
 GOLDEN = (1 + np.sqrt(5)) / 2
 
@@ -74,7 +74,7 @@ def group_xyzw(name: str, axis: str = "Z") -> Any:
     """The quaternions (x, y, z, w) of the group ``"I"``, ``"O"``, ``"T"``, ``"Cn"`` or ``"Dn"``."""
     group = name
     if not isinstance(group, str):
-        raise TypeError(f"`name` must be a string ('I', 'O', 'T', 'Cn' or 'Dn'), got {type(group).__name__}")
+        raise ArgumentTypeError(f"`name` must be a string ('I', 'O', 'T', 'Cn' or 'Dn'), got {type(group).__name__}")
     if not isinstance(axis, str) or axis.upper() not in ("X", "Y", "Z"):
         raise XyzwError(f"`axis` must be one of 'X', 'Y', 'Z' (any case), got {axis!r}")
     ax = "XYZ".index(axis.upper())
@@ -83,7 +83,7 @@ def group_xyzw(name: str, axis: str = "Z") -> Any:
     if group[:1] in ("C", "D") and group[1:].isdigit():
         n = int(group[1:])
         if n < 1:
-            raise XyzwError(f"the order of group `name` must be positive, got {group!r}")
+            raise XyzwError(f"Group order must be positive: `name` {group!r} asks for order {group[1:]}")
         return _cyclic(n, ax) if group[0] == "C" else _dicyclic(n, ax)
     raise XyzwError(f"`name` must be one of 'I', 'O', 'T', 'Dn', 'Cn' (n a positive integer), got {group!r}")
 

@@ -11,7 +11,7 @@ from typing import Any
 
 import numpy as np
 
-from xyzw.errors import NonFiniteError, ShapeError, format_indices
+from xyzw.errors import ArgumentTypeError, NonFiniteError, ShapeError, format_indices
 
 _PY_NUMBERS = (int, float, bool, np.number, np.bool_)
 
@@ -279,7 +279,7 @@ def broadcast_batch(**shapes: tuple[int, ...]) -> tuple[int, ...]:
         return tuple(np.broadcast_shapes(*shapes.values()))
     except ValueError:
         parts = ", ".join(f"`{k}` {tuple(v)}" for k, v in shapes.items())
-        raise ShapeError(f"Batch shapes do not broadcast: {parts}") from None
+        raise ShapeError(f"Cannot broadcast {parts}: the batch shapes do not broadcast") from None
 
 
 def shape_tuple(shape: Any, name: str = "shape") -> tuple[int, ...]:
@@ -289,7 +289,7 @@ def shape_tuple(shape: Any, name: str = "shape") -> tuple[int, ...]:
     try:
         out = tuple(int(s) for s in shape)
     except TypeError:
-        raise TypeError(f"`{name}` must be an int or a tuple of ints, got {shape!r}") from None
+        raise ArgumentTypeError(f"`{name}` must be an int or a tuple of ints, got {shape!r}") from None
     if any(s < 0 for s in out):
         raise ShapeError(f"`{name}` must have non-negative entries, got {out}")
     return out

@@ -240,7 +240,8 @@ def _refuse_mismatch(kernel: Any, arrays: tuple[Any, ...], matrix: tuple[bool, .
         np.broadcast_shapes(*shapes)
     except ValueError:
         op = _checks.public_operation(_name(kernel).removeprefix("xyzw.kernels."))
-        raise ShapeError(f"{op}: batch shapes do not broadcast: {', '.join(named)}") from None
+        what = {"Rotation": "rotations", "Transform": "transforms", "Quaternion": "quaternions"}.get(op.split(".")[0], "operands")
+        raise ShapeError(f"Expected broadcastable shapes in both {what} ({op}): batch shapes do not broadcast: {', '.join(named)}") from None
 
 
 def _refuse_overflow(kernel: Any, res: Any, n_trailing: int) -> None:

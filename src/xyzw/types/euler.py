@@ -27,7 +27,7 @@ from xyzw.backend import checks as _checks
 from xyzw.backend.dispatch import call
 from xyzw.backend.pytree import pytree
 from xyzw.backend.values import Lazy, array_repr, finite_floats, readonly, slot_setters
-from xyzw.errors import ShapeError
+from xyzw.errors import NotSubscriptableError, ShapeError
 from xyzw.kernels import num
 from xyzw.kernels import quat as _q
 from xyzw.kernels import vec as _vec
@@ -138,7 +138,7 @@ class Euler(Lazy):
 
     def __getitem__(self, index: Any) -> Euler:
         if not self.shape:
-            raise IndexError("a single Euler triple (batch shape ()) cannot be indexed")
+            raise NotSubscriptableError("Single Euler triple is not subscriptable: a single Euler triple (batch shape ()) cannot be indexed")
         if not isinstance(index, tuple):
             index = (index,)
         return Euler._trusted(self._data()[(*index, Ellipsis, slice(None))], self.seq, self.frame, self.degrees)

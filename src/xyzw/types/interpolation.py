@@ -24,13 +24,18 @@ def _keyframes(times: Any, rotations: Any) -> Any:
     """The keyframe times as float64 ``(n,)``, n ≥ 2, checked against ``rotations`` (one per time)."""
     if not isinstance(rotations, Rotation):
         raise TypeError(f"`rotations` must be an xyzw.Rotation, got {type(rotations).__name__}")
+    if rotations.shape == () or rotations.shape[0] < 2:
+        got = "a single rotation" if rotations.shape == () else f"batch shape {rotations.shape}"
+        raise DegenerateInputError(f"`rotations` must be a sequence of at least 2 rotations (keyframes), got {got}")
+    if len(rotations.shape) > 1:
+        raise ShapeError(f"Rotations with more than 1 leading dimension are not supported: `rotations` has batch shape {rotations.shape}")
     t = np.asarray(_checks.to_numpy(_checks.float_array(times, "times")), dtype=np.float64)
     if t.ndim != 1:
-        raise ShapeError(f"Expected `times` to be 1-d, got shape {t.shape}")
+        raise ShapeError(f"Expected times to be specified in a 1 dimensional array: `times` has shape {t.shape}")
     if rotations.shape != (len(t),):
-        raise ShapeError(f"Expected one rotation per time: `times` has {len(t)}, `rotations` has batch shape {rotations.shape}")
-    if len(t) < 2:
-        raise DegenerateInputError(f"`rotations` must hold at least 2 keyframes, got {len(t)}")
+        raise ShapeError(
+            f"Expected number of rotations to be equal to number of timestamps: `times` has {len(t)}, `rotations` has batch shape {rotations.shape}"
+        )
     return t
 
 
@@ -40,7 +45,7 @@ class Slerp:
     def __init__(self, times: Any, rotations: Rotation) -> None:
         t = _keyframes(times, rotations)
         if not np.all(np.diff(t) > 0):
-            raise XyzwError("`times` must be strictly increasing")
+            raise XyzwError("`times` must be in strictly increasing order")
         self.times = t
         self.rotations = rotations
 
@@ -136,7 +141,7 @@ class RotationSpline:
         t = _keyframes(times, rotations)
         dt = np.diff(t)
         if np.any(dt <= 0):
-            raise XyzwError("`times` must be strictly increasing")
+            raise XyzwError("`times` must be in strictly increasing order")
         rotvecs = np.asarray(_checks.to_numpy((rotations[:-1].inverse() @ rotations[1:]).as_rotvec()), dtype=np.float64).reshape(-1, 3)
         rates = rotvecs / dt[:, None]
         if len(t) == 2:

@@ -21,7 +21,15 @@ from xyzw.backend import extension as _x
 from xyzw.backend.dispatch import Traced, apply, apply_array, call, call_checking, call_finite, traced
 from xyzw.backend.pytree import pytree
 from xyzw.backend.values import Lazy, array_repr, finite_floats, packed, readonly, slot_setters, wider
-from xyzw.errors import DegenerateInputError, FrameMismatchError, NotARotationError, ShapeError, format_indices
+from xyzw.errors import (
+    ArgumentTypeError,
+    DegenerateInputError,
+    FrameMismatchError,
+    NotARotationError,
+    NotSubscriptableError,
+    ShapeError,
+    format_indices,
+)
 from xyzw.kernels import mat as _mat
 from xyzw.kernels import num
 from xyzw.kernels import quat as _q
@@ -424,7 +432,10 @@ class Rotation(Lazy):
             if type(seq) is str and type(frame) is str:
                 _EULER_ONE[(seq, frame)] = one
             return cls._trusted(one.f(*c))
-        a = _checks.float_array(angles, "angles", (3,))
+        try:
+            a = _checks.float_array(angles, "angles", (3,))
+        except ShapeError:
+            raise ShapeError(f"Expected last dimension of `angles` to be 3 for seq {seq!r} (shape (..., 3)), got shape {np.shape(angles)}") from None
         return cls._trusted(call(_q.from_euler_angles, a, axes=axes, intrinsic=f == "intrinsic"))
 
     @classmethod
@@ -559,15 +570,24 @@ class Rotation(Lazy):
     # --- batch ------------------------------------------------------------------
     def __len__(self) -> int:
         if not self.shape:
-            raise TypeError("a single Rotation (batch shape ()) has no len()")
+            raise TypeError("Single rotation has no len(): a single Rotation (batch shape ()) holds one value")
         return self.shape[0]
 
     def __getitem__(self, index: Any) -> Rotation:
         if not self.shape:
-            raise IndexError("a single Rotation (batch shape ()) cannot be indexed")
+            raise NotSubscriptableError("Single rotation is not subscriptable: a single Rotation (batch shape ()) cannot be indexed")
         if not isinstance(index, tuple):
             index = (index,)
         return Rotation._trusted(self.wxyz[(*index, Ellipsis, slice(None))], self.to, self.frm)
+
+    def __bool__(self) -> bool:
+        """Always true, a single rotation too (as any object; ``len()`` of a single rotation is refused)."""
+        return True
+
+    def __setitem__(self, index: Any, value: Any) -> None:
+        """Refused: rotations are immutable (values are shared freely, so none may change under another)."""
+        single = "Single rotation is not subscriptable, and " if not self.shape else ""
+        raise TypeError(f"{single}Rotation objects are immutable: make a new batch (Rotation.concatenate, or index with a mask)")
 
     def _repr_latex_(self) -> str | None:
         if self.shape != ():
@@ -631,7 +651,11 @@ class Rotation(Lazy):
     def apply(self, vectors: Any, *, inverse: bool = False) -> Any:
         """Rotate plain ``(..., 3)`` vectors (or points about the origin); ``inverse=True`` applies R⁻¹."""
         r = self.inverse() if inverse else self
-        return r._rotate(plain3(vectors, "vectors", finite=False), unchecked="vectors")
+        try:
+            v = plain3(vectors, "vectors", finite=False)
+        except ShapeError:
+            raise ShapeError(f"Expected input of shape (..., 3) for `vectors`, got {np.shape(vectors)}") from None
+        return r._rotate(v, unchecked="vectors")
 
     def inverse(self) -> Rotation:
         """R⁻¹ = q* (a unit quaternion's inverse is its conjugate; the matrix's is its transpose)."""
@@ -775,7 +799,7 @@ def _short_euler(cls: Any, angles: Any, seq: str, frame: str, degrees: bool) -> 
     if len(s) == 1 and a.ndim == 0:  # one angle about one axis; otherwise the last axis holds the angles
         a = a[..., None]
     if a.ndim == 0 or a.shape[-1] != len(s):
-        raise ShapeError(f"Expected `angles` to have shape (..., {len(s)}) for seq {seq!r}, got {tuple(a.shape)}")
+        raise ShapeError(f"Expected last dimension of `angles` to be {len(s)} for seq {seq!r} (shape (..., {len(s)})), got shape {tuple(a.shape)}")
     other = "XYZ"[(_AXES[s[0]] + 1) % 3]
     full = s + s[0] if len(s) == 2 else s + other + s
     zeros = np.zeros((*a.shape[:-1], 3 - len(s)), dtype=a.dtype)
@@ -783,21 +807,22 @@ def _short_euler(cls: Any, angles: Any, seq: str, frame: str, degrees: bool) -> 
 
 
 def _axes_of(axis: Any, ndim: int) -> tuple[int, ...]:
+    ok = isinstance(axis, (int, np.integer)) or (isinstance(axis, tuple) and all(isinstance(a, (int, np.integer)) for a in axis))
+    if not ok or isinstance(axis, bool):
+        raise ArgumentTypeError(f"`axis` must be None, int, or tuple of ints, got {axis!r}")
     axes = (axis,) if isinstance(axis, (int, np.integer)) else tuple(axis)
     out = []
     for ax in axes:
         if not isinstance(ax, (int, np.integer)) or not -ndim <= ax < ndim:
-            raise ShapeError(f"`axis` {axis!r} is out of range for a batch of {ndim} axes")
+            raise ShapeError(f"`axis`: axis {axis!r} is out of bounds for a batch of {ndim} axes")
         out.append(int(ax) % ndim)
-    if len(set(out)) != len(out):
-        raise ShapeError(f"`axis` {axis!r} names an axis twice")
-    return tuple(out)
+    return tuple(sorted(set(out)))  # an axis named twice (0 and -1 of one axis) is reduced once, as in scipy
 
 
 def _mean_groups(q: Any, w: Any) -> Any:
     """Markley's mean of each group ``q[..., :, :]`` (``(..., n, 4)``), weights ``(..., n)`` or None."""
     if q.shape[-2] == 0:
-        raise DegenerateInputError("cannot average an empty batch of `rotations`")
+        raise DegenerateInputError("Mean of an empty rotation set is undefined: `rotations` holds none")
     xp = num.namespace(q)
     host = isinstance(q, np.ndarray)
     qq = q.astype(np.float64) if host else q
@@ -822,7 +847,7 @@ def _mean(a: Any, weights: Any) -> Any:
     q = xp.reshape(a, (-1, 4))
     n = q.shape[0]
     if n == 0:
-        raise DegenerateInputError("cannot average an empty batch of `rotations`")
+        raise DegenerateInputError("Mean of an empty rotation set is undefined: `rotations` holds none")
     if weights is None:
         w = xp.ones((n,), dtype=a.dtype)
     else:

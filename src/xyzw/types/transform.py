@@ -29,7 +29,15 @@ from xyzw.backend import lift as _lift
 from xyzw.backend.dispatch import apply, apply_traced, call, call_checking, traced
 from xyzw.backend.pytree import pytree
 from xyzw.backend.values import Lazy, array_repr, close_elements, finite_floats, readonly, slot_setters
-from xyzw.errors import FrameMismatchError, NotARotationError, ShapeError, SingularMatrixError, XyzwError, format_indices
+from xyzw.errors import (
+    FrameMismatchError,
+    NotARotationError,
+    NotSubscriptableError,
+    ShapeError,
+    SingularMatrixError,
+    XyzwError,
+    format_indices,
+)
 from xyzw.kernels import affine as _aff
 from xyzw.kernels import lie as _lie
 from xyzw.kernels import num
@@ -414,12 +422,12 @@ class Transform(Lazy):
 
     def __len__(self) -> int:
         if not self.shape:
-            raise TypeError("a single Transform (batch shape ()) has no len()")
+            raise TypeError("Single transform has no len(): a single Transform (batch shape ()) holds one value")
         return self.shape[0]
 
     def __getitem__(self, index: Any) -> Transform:
         if not self.shape:
-            raise IndexError("a single Transform (batch shape ()) cannot be indexed")
+            raise NotSubscriptableError("Single transform is not subscriptable: a single Transform (batch shape ()) cannot be indexed")
         if not isinstance(index, tuple):
             index = (index,)
         return Transform._trusted(self.matrix[(*index, Ellipsis, slice(None), slice(None))], self.kind, self.to, self.frm)

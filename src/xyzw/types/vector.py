@@ -30,7 +30,7 @@ from xyzw.backend import extension as _x
 from xyzw.backend.dispatch import apply, apply_traced, call, traced
 from xyzw.backend.pytree import pytree
 from xyzw.backend.values import Lazy, array_repr, close_elements, finite_floats, join_frames, readonly, single_components, slot_setters
-from xyzw.errors import DegenerateInputError, PointAtInfinityError, format_indices
+from xyzw.errors import DegenerateInputError, NotSubscriptableError, PointAtInfinityError, format_indices
 from xyzw.kernels import num
 from xyzw.kernels import vec as _vec
 
@@ -111,12 +111,12 @@ class _Triple(Lazy):
 
     def __len__(self) -> int:
         if not self.shape:
-            raise TypeError(f"a single {type(self).__name__} (batch shape ()) has no len()")
+            raise TypeError(f"Single {type(self).__name__} has no len(): a single {type(self).__name__} (batch shape ()) holds one value")
         return self.shape[0]
 
     def __getitem__(self: T, index: Any) -> T:
         if not self.shape:
-            raise IndexError(f"a single {type(self).__name__} (batch shape ()) cannot be indexed")
+            raise NotSubscriptableError(f"Single {type(self).__name__} is not subscriptable: a single {type(self).__name__} (batch shape ()) cannot be indexed")
         if not isinstance(index, tuple):
             index = (index,)
         return type(self)._trusted(readonly(self.array[(*index, Ellipsis, slice(None))]), self.frame)

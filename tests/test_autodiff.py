@@ -91,6 +91,15 @@ CASES = {
         [0.1, 0.2, -3.0],
         True,
     ),
+    # the Lie-group calculus (kernels/lie.py): series below 0.1 rad, so exp, log and the Jacobians are smooth at 0
+    "Rotation.exp at 0": (lambda c, x: R.exp(x).wxyz, [0.0, 0.0, 0.0], True),
+    "Rotation.log at the identity": (lambda c, x: R.from_quat_wxyz(x).log(), [1.0, 0.0, 0.0, 0.0], True),
+    "Transform.exp at 0": (lambda c, x: xw.Transform.exp(x).matrix, [0.0] * 6, True),
+    "Transform.log at the identity": (lambda c, x: xw.Transform.exp(x).log(), [0.0] * 6, True),
+    "so3_right_jacobian at 0": (lambda c, x: xw.lie.so3_right_jacobian(x), [0.0, 0.0, 0.0], True),
+    "so3_left_jacobian_inverse at 0": (lambda c, x: xw.lie.so3_left_jacobian_inverse(x), [0.0, 0.0, 0.0], True),
+    "se3_right_jacobian at 0": (lambda c, x: xw.lie.se3_right_jacobian(x), [0.0] * 6, True),
+    "se3_left_jacobian_inverse at 0": (lambda c, x: xw.lie.se3_left_jacobian_inverse(x), [0.0] * 6, True),
 }
 
 

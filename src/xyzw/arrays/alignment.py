@@ -31,6 +31,8 @@ def _pair_array(x: Any, name: str) -> Any:
 
 
 def _pairs(a: Any, b: Any, weights: Any) -> tuple[Any, Any, Any]:
+    if np.ndim(a) > 2 and np.ndim(b) > 2:  # one set of pairs per call: no batches of problems
+        raise ShapeError(f"Expected inputs `a` and `b` to have shape (N, 3) or (3,), got {np.shape(a)} and {np.shape(b)}")
     aa, bb = (np.atleast_2d(_pair_array(x, name)) for x, name in ((a, "a"), (b, "b")))
     if aa.shape != bb.shape:
         raise ShapeError(f"Expected inputs `a` and `b` to have same shapes (N, 3) or (3,), got {np.shape(a)} and {np.shape(b)}")
@@ -78,11 +80,11 @@ def _align(a: Any, b: Any, weights: Any, return_sensitivity: bool) -> tuple[Any,
         raise XyzwError("Only one infinite weight is allowed: that pair is aligned exactly, `weights` has more")
     if n == 1 or inf.any():
         if return_sensitivity:
-            raise XyzwError("the sensitivity is not defined with an infinite weight or with one pair of vectors")
+            raise XyzwError("Cannot return sensitivity matrix with an infinite weight or one vector pair: the sensitivity is not defined there")
         i = int(np.argmax(inf)) if inf.any() else 0
         na, nb = np.linalg.norm(aa[i]), np.linalg.norm(bb[i])
         if na == 0 or nb == 0:
-            raise DegenerateInputError(f"cannot align a zero vector: `{'a' if na == 0 else 'b'}` is zero at index {i}")
+            raise DegenerateInputError(f"Cannot align zero length primary vectors: `{'a' if na == 0 else 'b'}` is zero at index {i}")
         q = _exact_pair(aa[i] / na, bb[i] / nb)
         rest = np.arange(n) != i
         if rest.any():

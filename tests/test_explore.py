@@ -59,13 +59,13 @@ def test_the_lock_shows_at_the_middle_angles_lock_and_only_there():
 
 def test_a_quaternion_or_an_axis_angle_drives_the_angles():
     R = xw.Rotation.from_axis_angle([1, 2, 3], 0.7)
-    r = orientation("quaternion-input", quaternion_input=" ".join(str(float(x)) for x in R.as_quat_wxyz()))
+    r = orientation("quaternion", quaternion=" ".join(str(float(x)) for x in R.as_quat_wxyz()))
     back = xw.Euler.heading_pitch_bank(*np.radians([float(r.values[k]) for k in model.ANGLE_FIELDS])).to_rotation()
     assert float(back.angle_to(R)) < 1e-5
-    assert "quaternion-input" not in r.values
-    r = orientation("angle-input", axis_input="0 0 2", angle_input="90")
+    assert "quaternion" not in r.values
+    r = orientation("angle", axis="0 0 2", angle="90")
     np.testing.assert_allclose(nums(r.text["quaternion-wxyz"]), [np.sqrt(0.5), 0, 0, np.sqrt(0.5)], atol=5e-5)
-    np.testing.assert_allclose(nums(r.values["quaternion-input"]), [np.sqrt(0.5), 0, 0, np.sqrt(0.5)], atol=1e-6)
+    np.testing.assert_allclose(nums(r.values["quaternion"]), [np.sqrt(0.5), 0, 0, np.sqrt(0.5)], atol=1e-6)
 
 
 def test_a_new_sequence_keeps_the_rotation():
@@ -80,20 +80,20 @@ def test_a_new_sequence_keeps_the_rotation():
 @pytest.mark.parametrize(
     "field, text, words",
     [
-        ("quaternion-input", "0 0 0 0", "zero norm"),
-        ("quaternion-input", "1 2 3", "expected 4 numbers"),
-        ("quaternion-input", "a b c d", "expected a number"),
+        ("quaternion", "0 0 0 0", "zero norm"),
+        ("quaternion", "1 2 3", "expected 4 numbers"),
+        ("quaternion", "a b c d", "expected a number"),
         ("heading", "abc", "expected a number"),
         ("heading", "nan", "finite"),
         ("pitch", "inf", "finite"),
-        ("axis-input", "0 0 0", "non-zero"),
-        ("angle-input", "", "empty"),
+        ("axis", "0 0 0", "non-zero"),
+        ("angle", "", "empty"),
         ("sequence", "XYQ", "expected one of"),
     ],
 )
 def test_bad_input_is_a_message_for_its_field_and_the_last_good_rotation_stays(field, text, words):
     good = orientation("bank", heading="40", pitch="-25", bank="15")
-    form = {"heading": "40", "pitch": "-25", "bank": "15", "axis-input": "0 0 1", "angle-input": "10", "state": good.values["state"]}
+    form = {"heading": "40", "pitch": "-25", "bank": "15", "axis": "0 0 1", "angle": "10", "state": good.values["state"]}
     form[field] = text
     r = model.orientation(form, field)
     assert words in r.errors[field], r.errors
@@ -164,7 +164,7 @@ def test_the_app_answers_with_fragments_and_never_a_server_error():
     assert r.status_code == 200 and 'id="matrix" hx-swap-oob="innerHTML"' in r.text
     update = json.loads(r.headers["HX-Trigger-After-Swap"])["xyzw-update"]
     assert update["shown"]["gimbal-lock"] is True
-    for garbage in ({"quaternion-input": "0 0 0 0"}, {"heading": "\x00\xff"}, {}, {"sequence": "<script>"}):
+    for garbage in ({"quaternion": "0 0 0 0"}, {"heading": "\x00\xff"}, {}, {"sequence": "<script>"}):
         r = client.post("/orientation", data=garbage, headers={"HX-Trigger": next(iter(garbage), "heading")})
         assert r.status_code == 200
         assert "<script>" not in r.text
@@ -180,16 +180,16 @@ def views_app():
 @pytest.mark.skipif(not HAS_WIDGETS, reason="the notebook twin needs ipywidgets: pip install 'xyzw[explore]'")
 def test_the_notebook_twin_runs_the_same_views():
     ex = xw.explore()
-    assert set(ex.controls) >= {"heading", "pitch", "bank", "sequence", "frame", "quaternion-input"}
+    assert set(ex.controls) >= {"heading", "pitch", "bank", "sequence", "frame", "quaternion"}
     ex.set("pitch", 90.0)
     assert 'id="gimbal-lock" class="lock" role="status">' in ex.output.value
     R = xw.Euler.heading_pitch_bank(*np.radians([30, 90, 10])).to_rotation()
     assert views.update(views.ORIENTATION, {"heading": "30", "pitch": "90", "bank": "10"}, "pitch").inner["matrix"] in ex.output.value
     np.testing.assert_allclose(nums(model.row(R.as_quat_wxyz())), R.as_quat_wxyz(), atol=5e-5)
-    ex.set("quaternion-input", "1 0 0 0")
+    ex.set("quaternion", "1 0 0 0")
     assert ex.controls["pitch"].value == 0.0
-    ex.set("quaternion-input", "0 0 0 0")
-    assert "zero norm" in ex.errors["quaternion-input"].value
+    ex.set("quaternion", "0 0 0 0")
+    assert "zero norm" in ex.errors["quaternion"].value
     with pytest.raises(ValueError, match="`view` must be one of"):
         xw.explore("nope")
     for name in views.VIEWS:

@@ -75,12 +75,12 @@ def test_the_readouts_are_xyzws_numbers(page, artifacts):
 
 def test_each_input_drives_the_others(page):
     R = xw.Rotation.from_axis_angle([0, 0, 1], np.radians(60))
-    eb.set_field(page, "quaternion-input", " ".join(map(str, R.as_quat_wxyz())))
+    eb.set_field(page, "quaternion", " ".join(map(str, R.as_quat_wxyz())))
     angles = [float(page.find_element("id", k).get_attribute("value")) for k in ("heading", "pitch", "bank")]
     back = xw.Euler.heading_pitch_bank(*np.radians(angles)).to_rotation()
     assert float(back.angle_to(R)) < 1e-4
-    eb.set_field(page, "axis-input", "1 0 0")
-    np.testing.assert_allclose(numbers(page.find_element("id", "quaternion-input").get_attribute("value")),
+    eb.set_field(page, "axis", "1 0 0")
+    np.testing.assert_allclose(numbers(page.find_element("id", "quaternion").get_attribute("value")),
                                xw.Rotation.from_axis_angle([1, 0, 0], np.radians(60)).as_quat_wxyz(), atol=1e-5)  # fmt: skip
     # a new sequence keeps the rotation and reads it in that sequence
     before = eb.text(page, "matrix")
@@ -130,8 +130,8 @@ def test_typing_with_the_keyboard_updates_the_page(page):
     np.testing.assert_allclose(numbers(eb.text(page, "quaternion-wxyz")), hpb(30, 20, 33).as_quat_wxyz(), atol=5e-5)
 
 
-@pytest.mark.parametrize("field, garbage", [("quaternion-input", "0 0 0 0"), ("quaternion-input", "one two"), ("axis-input", "nan 0 1"),
-                                            ("axis-input", "0 0 0"), ("eye", "up"), ("fov", "-4"), ("t", "2")])  # fmt: skip
+@pytest.mark.parametrize("field, garbage", [("quaternion", "0 0 0 0"), ("quaternion", "one two"), ("axis", "nan 0 1"),
+                                            ("axis", "0 0 0"), ("eye", "up"), ("fov", "-4"), ("t", "2")])  # fmt: skip
 def test_garbage_gets_a_message_beside_the_field_and_the_page_keeps_working(page, app, field, garbage):
     _, proc = app
     before = eb.text(page, "matrix")

@@ -151,7 +151,7 @@ def orientation(form: Mapping[str, str], trigger: str | None = None) -> Result:
 
     Inputs, each driving the others: ``heading``, ``pitch``, ``bank`` (the three angles of ``sequence``
     in ``frame``, degrees; the names are those of the default sequence, intrinsic ``YXZ``),
-    ``quaternion-input`` (w x y z), ``axis-input`` and ``angle-input`` (degrees). ``trigger`` names the field
+    ``quaternion`` (w x y z), ``axis`` and ``angle`` (degrees). ``trigger`` names the field
     that changed: the rotation comes from it, and every other field is rewritten from the rotation.
     ``state`` is the last good rotation (w x y z, exact), which a change of sequence or frame keeps.
     """
@@ -166,13 +166,13 @@ def orientation(form: Mapping[str, str], trigger: str | None = None) -> Result:
 
     rotation: Rotation | None = None
     angles: np.ndarray | None = None
-    if source == "quaternion-input":
+    if source == "quaternion":
         rotation = read(form, errors, source, lambda s: Rotation.from_quat_wxyz(numbers(s, 4, "quaternion (w x y z)")), None)
-    elif source in ("axis-input", "angle-input"):
-        axis = read(form, errors, "axis-input", lambda s: numbers(s, 3, "axis (x y z)"), None)
-        angle = read(form, errors, "angle-input", lambda s: number(s, "angle (degrees)"), None)
+    elif source in ("axis", "angle"):
+        axis = read(form, errors, "axis", lambda s: numbers(s, 3, "axis (x y z)"), None)
+        angle = read(form, errors, "angle", lambda s: number(s, "angle (degrees)"), None)
         if axis is not None and angle is not None:
-            rotation = read(form, errors, "axis-input", lambda _: Rotation.from_axis_angle(axis, math.radians(angle)), None)
+            rotation = read(form, errors, "axis", lambda _: Rotation.from_axis_angle(axis, math.radians(angle)), None)
     elif source in ("sequence", "frame") and state is not None:
         rotation = state
     else:
@@ -203,9 +203,9 @@ def orientation(form: Mapping[str, str], trigger: str | None = None) -> Result:
     }
     r.shown = {"gimbal-lock": locked}
     values = {
-        "quaternion-input": row(wxyz, 6),
-        "axis-input": row(axis, 6),
-        "angle-input": fmt(math.degrees(float(theta)), 4),
+        "quaternion": row(wxyz, 6),
+        "axis": row(axis, 6),
+        "angle": fmt(math.degrees(float(theta)), 4),
         "state": exact(wxyz),
         "sequence": seq,
         "frame": frame,

@@ -49,9 +49,9 @@ ORIENTATION = View(
         Field("sequence", "sequence", "select", "YXZ", model.SEQUENCES),
         Field("frame", "frame", "select", "intrinsic", model.FRAMES),
         *(_angle(k, f"{k} — about {'YXZ'[i]} (°)", model.DEFAULT_ANGLES[i]) for i, k in enumerate(model.ANGLE_FIELDS)),
-        Field("quaternion-input", "quaternion (w x y z)", "text"),
-        Field("axis-input", "axis (x y z)", "text"),
-        Field("angle-input", "angle (°)", "number"),
+        Field("quaternion", "quaternion (w x y z)", "text"),
+        Field("axis", "axis (x y z)", "text"),
+        Field("angle", "angle (°)", "number"),
         Field("state", "", "hidden"),
     ),
     (

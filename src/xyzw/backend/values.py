@@ -122,15 +122,16 @@ def finite_floats(x: Any, n: int) -> tuple[float, ...] | None:
             return None
         c = tuple(x.tolist())
     elif (t is list or t is tuple) and len(x) == n:
-        if all(type(v) is float for v in x):
-            c = tuple(x)
-        elif all(type(v) is float or type(v) is int for v in x):  # [1, 0, 0, 0]: ints as floats, as NumPy converts them
-            try:
-                c = tuple(float(v) for v in x)
-            except OverflowError:  # an int beyond the float range: the general path names it
-                return None
-        else:
-            return None
+        c = tuple(x)
+        for v in c:  # a plain loop: all() over a generator costs more than the rest of this function
+            if type(v) is not float:
+                if not all(type(u) is float or type(u) is int for u in c):
+                    return None
+                try:  # [1, 0, 0, 0]: ints as floats, as NumPy converts them
+                    c = tuple([float(u) for u in c])
+                except OverflowError:  # an int beyond the float range: the general path names it
+                    return None
+                break
     else:
         return None
     s = sum(c)  # finite unless one is NaN or inf (or the sum overflows: the general path takes those)

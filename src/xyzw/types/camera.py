@@ -157,8 +157,9 @@ class Camera(Frozen):
     @classmethod
     def _made(cls, m: Any, *, forward: str, kind: TransformKind) -> Camera:
         obj = object.__new__(cls)
-        m = tuple(map(_PLUS_ZERO, m)) if type(m) is tuple else m + 0.0  # no -0.0 entries (0.0 + -0.0 is 0.0)
-        obj._init(view=Transform._trusted(m, kind, "camera", "world"), forward_axis=forward)
+        m = tuple([v + 0.0 for v in m]) if type(m) is tuple else m + 0.0  # no -0.0 entries (0.0 + -0.0 is 0.0)
+        _set_view(obj, Transform._trusted(m, kind, "camera", "world"))
+        _set_forward_axis(obj, forward)
         return obj
 
     @property
@@ -212,8 +213,10 @@ class Camera(Frozen):
 # one camera: the kernels as functions of the floats of eye, target and up (the extension's, where it is built)
 _SIN_BETWEEN = traced(_cam.sin_between, (3, 3))
 _LOOK_AT_ONE = traced(_cam.look_at_rh, (3, 3, 3))
-_PLUS_ZERO = (0.0).__add__
 _DEPTH_RANGES = {(-1.0, 1.0): (-1.0, 1.0), (0.0, 1.0): (0.0, 1.0), (1.0, 0.0): (1.0, 0.0)}
+
+
+_set_view, _set_forward_axis = slot_setters(Camera, "view", "forward_axis")
 
 
 @pytree(leaves=("matrix",), static=("forward", "depth_range", "near", "far", "kind"))

@@ -1,5 +1,6 @@
 """Oracle errors of the Lie-group and scipy-parity operations, xyzw beside jaxlie and scipy on the same
-inputs (10⁵ random twists plus a ladder of small and near-π angles).
+inputs (10⁵ random twists plus a ladder of small and near-π angles), SE(3) exp against the definition (expm), and the scipy-parity
+operations (Davenport and Euler angles, Slerp, RotationSpline, reduce) beside scipy on the same inputs.
 
     python bench/lie_oracles.py [--n 100000]
 
@@ -65,9 +66,86 @@ def main() -> None:
         s, _ = S.align_vectors(a, b)
         worst = max(worst, float(r.angle_to(xw.Rotation.from_scipy(s))))
     rows.append(("align_vectors: xyzw vs scipy (angle, 2000 problems)", worst))
+    rows += _against_truth(xi)
+    rows += _scipy_parity(n, rng, S)
     print("| quantity | worst |\n|---|---:|")
     for name, v in rows:
         print(f"| {name} | {v:.2e} |")
+
+
+def _hat(x: np.ndarray) -> np.ndarray:
+    v, w = x[:3], x[3:]
+    m = np.zeros((4, 4))
+    m[:3, :3] = [[0, -w[2], w[1]], [w[2], 0, -w[0]], [-w[1], w[0], 0]]
+    m[:3, 3] = v
+    return m
+
+
+def _against_truth(xi: np.ndarray) -> list[tuple[str, float]]:
+    """SE(3) exp against scipy.linalg.expm of the twist's 4x4 matrix (the definition), on the singular ladder
+    (the last 24 twists) and 476 random ones: which library is off where they disagree."""
+    from scipy.linalg import expm
+
+    pick = np.concatenate([np.arange(476), np.arange(len(xi) - 24, len(xi))])
+    truth = np.stack([expm(_hat(x)) for x in xi[pick]])
+    rows = [("SE(3) exp vs expm (500 twists with the ladder), xyzw", float(np.abs(np.asarray(xw.Transform.exp(xi[pick]).matrix) - truth).max()))]
+    try:
+        import jax
+        import jaxlie
+
+        J = np.asarray(jax.vmap(lambda x: jaxlie.SE3.exp(x).as_matrix())(xi[pick]))
+        rows.append(("SE(3) exp vs expm (500 twists with the ladder), jaxlie", float(np.abs(J - truth).max())))
+    except ImportError:
+        pass
+    return rows
+
+
+def _scipy_parity(n: int, rng: np.random.Generator, S: object) -> list[tuple[str, float]]:
+    """Davenport angles, Euler angles, Slerp, RotationSpline and reduce beside scipy on the same inputs."""
+    from scipy.spatial.transform import RotationSpline, Slerp
+
+    rows = []
+    q = xw.Rotation.random(n, rng=rng)
+    sq = q.to_scipy()
+    sets = [S.random(rng=rng).as_matrix().T for _ in range(n // 1000)]  # type: ignore[attr-defined]  # rows n1, n2, n3
+    axes = np.repeat(np.stack(sets), 1000, axis=0)  # one axis set per rotation: a batch of (3, 3) sets
+    worst_from = worst_as = 0.0
+    for frame in ("intrinsic", "extrinsic"):
+        a = q.as_davenport(axes, frame=frame)
+        b = np.concatenate([sq[i * 1000 : (i + 1) * 1000].as_davenport(ax, frame) for i, ax in enumerate(sets)])
+        worst_as = max(worst_as, float(np.abs(np.angle(np.exp(1j * (a - b)))).max()))
+        r = xw.Rotation.from_davenport(axes, b, frame=frame)
+        back = S.concatenate([S.from_davenport(ax, frame, b[i * 1000 : (i + 1) * 1000]) for i, ax in enumerate(sets)])  # type: ignore[attr-defined]
+        worst_from = max(worst_from, float(np.max(r.angle_to(xw.Rotation.from_scipy(back)))))
+    rows += [("as_davenport: xyzw vs scipy (batched axes)", worst_as), ("from_davenport: xyzw vs scipy (angle)", worst_from)]
+    worst = 0.0
+    for seq in ("XYZ", "ZYX", "YXZ", "ZXZ", "XYX"):
+        for frame, s_seq in (("intrinsic", seq), ("extrinsic", seq.lower())):
+            e = np.asarray(q.as_euler(seq, frame=frame).angles)
+            se = sq.as_euler(s_seq)
+            ok = np.abs(np.cos(e[:, 1]) if seq[0] != seq[2] else np.sin(e[:, 1])) > 1e-3  # away from gimbal lock
+            worst = max(worst, float(np.abs(np.angle(np.exp(1j * (e - se))))[ok].max()))
+    rows.append(("as_euler: xyzw vs scipy (10 conventions, away from lock)", worst))
+    times = np.sort(rng.uniform(0, 100, 1000))
+    times[0], times[-1] = 0.0, 100.0
+    keys = xw.Rotation.random(1000, rng=rng)
+    t = rng.uniform(0, 100, n)
+    rows.append(("Slerp: xyzw vs scipy (1000 keyframes, angle)",
+                 float(np.max(xw.Slerp(times, keys)(t).angle_to(xw.Rotation.from_scipy(Slerp(times, keys.to_scipy())(t)))))))  # fmt: skip
+    k = 50
+    kt = np.cumsum(rng.uniform(0.5, 1.5, k))
+    kr = xw.Rotation.random(k, rng=rng)
+    ts = rng.uniform(kt[0], kt[-1], n // 10)
+    mine, theirs = xw.RotationSpline(kt, kr), RotationSpline(kt, kr.to_scipy())
+    rows.append(("RotationSpline: xyzw vs scipy (angle)", float(np.max(mine(ts).angle_to(xw.Rotation.from_scipy(theirs(ts)))))))
+    for order in (1, 2):
+        scale = float(np.abs(theirs(ts, order)).max())
+        rows.append((f"RotationSpline order {order}: xyzw vs scipy (relative)", float(np.abs(mine(ts, order) - theirs(ts, order)).max()) / scale))
+    G = xw.Rotation.create_group("O")
+    red = q[: n // 10].reduce(G)
+    sred = sq[: n // 10].reduce(G.to_scipy())
+    rows.append(("reduce by O: xyzw vs scipy (magnitude)", float(np.abs(np.asarray(red.angle) - sred.magnitude()).max())))
+    return rows
 
 
 if __name__ == "__main__":

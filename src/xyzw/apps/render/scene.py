@@ -160,15 +160,14 @@ class Scene:
             f'<svg xmlns="http://www.w3.org/2000/svg" width="{W}" height="{H}" viewBox="0 0 {W} {H}">',
             f'<rect width="100%" height="100%" fill="{bg}"/>',
         ]
+        fills = _hexes(cols)
+        corners = screen[:, :, :2].tolist()
         for i in order:
-            pts = " ".join(f"{x:.2f},{y:.2f}" for x, y in screen[i, :, :2])
-            c = _hex(cols[i])
-            parts.append(f'<polygon points="{pts}" fill="{c}" stroke="{c}" stroke-width="0.5"/>')
+            pts = " ".join(f"{x:.2f},{y:.2f}" for x, y in corners[i])
+            parts.append(f'<polygon points="{pts}" fill="{fills[i]}" stroke="{fills[i]}" stroke-width="0.5"/>')
         for seg, c, width in self._screen_lines():
-            for s, col in zip(seg, c, strict=True):
-                parts.append(
-                    f'<line x1="{s[0, 0]:.2f}" y1="{s[0, 1]:.2f}" x2="{s[1, 0]:.2f}" y2="{s[1, 1]:.2f}" stroke="{_hex(col)}" stroke-width="{width}"/>'
-                )
+            for (p0, p1), col in zip(seg[:, :, :2].tolist(), _hexes(c), strict=True):
+                parts.append(f'<line x1="{p0[0]:.2f}" y1="{p0[1]:.2f}" x2="{p1[0]:.2f}" y2="{p1[1]:.2f}" stroke="{col}" stroke-width="{width}"/>')
         parts.append("</svg>")
         return "\n".join(parts)
 
@@ -187,8 +186,13 @@ class Scene:
 
 
 def _hex(c: Any) -> str:
-    r, g, b = (int(np.clip(v, 0, 1) * 255 + 0.5) for v in np.asarray(c, float)[:3])
-    return f"#{r:02x}{g:02x}{b:02x}"
+    return _hexes(np.asarray(c, float)[None, :3])[0]
+
+
+def _hexes(colors: Any) -> list[str]:
+    """``#rrggbb`` of each RGB row in [0, 1] (clipped), rounded to the nearest of 256 levels."""
+    c = (np.clip(np.asarray(colors, float).reshape(-1, np.shape(colors)[-1])[:, :3], 0, 1) * 255 + 0.5).astype(int)
+    return [f"#{r:02x}{g:02x}{b:02x}" for r, g, b in c.tolist()]
 
 
 def _atomic_write(path: Path, data: bytes) -> None:

@@ -9,7 +9,6 @@ Point([1., 2., 8.])
 from __future__ import annotations
 
 import importlib
-import importlib.abc
 import importlib.machinery
 import importlib.util
 import sys
@@ -65,7 +64,7 @@ _PUBLIC_MODULES = {
 }
 
 
-class _Alias(importlib.abc.MetaPathFinder, importlib.abc.Loader):
+class _Alias:  # a meta path finder and its loader (duck-typed: importlib.abc costs an import of pathlib)
     """``import xyzw.render`` gives the module ``xyzw.apps.render`` (one module under two names)."""
 
     def find_spec(self, fullname: str, path: Any = None, target: Any = None) -> importlib.machinery.ModuleSpec | None:
@@ -82,6 +81,9 @@ class _Alias(importlib.abc.MetaPathFinder, importlib.abc.Loader):
     def exec_module(self, module: ModuleType) -> None:
         if module.__spec__ is not None:  # already run, under its own name
             module.__spec__ = module.__spec__.loader_state
+
+    def load_module(self, fullname: str) -> ModuleType:  # the legacy loader protocol: the same module
+        return importlib.import_module(_PUBLIC_MODULES[fullname.rpartition(".")[2]])
 
 
 sys.meta_path.append(_Alias())

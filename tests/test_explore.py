@@ -201,3 +201,16 @@ def test_explore_refuses_a_bad_port_in_one_line():
         [sys.executable, "-m", "xyzw", "explore", "--port", "70000", "--no-browser"], capture_output=True, text=True, timeout=60
     )
     assert r.returncode == 2 and "expected a port number" in r.stderr and "Traceback" not in r.stderr
+
+
+@pytest.mark.parametrize(
+    "code, message",
+    [
+        ("import sys; sys.modules['starlette'] = None\nfrom xyzw.apps.cli import main\nraise SystemExit(main(['explore', '--no-browser']))",
+         "the explorer needs Starlette and uvicorn: pip install 'xyzw[explore]'"),
+        ("import sys; sys.modules['ipywidgets'] = None\nimport xyzw as xw\nxw.explore()", "needs ipywidgets: pip install 'xyzw[explore]'"),
+    ],
+)  # fmt: skip
+def test_a_missing_extra_is_named(code, message):
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert r.returncode == 1 and message in r.stderr

@@ -137,7 +137,7 @@ def targets_table(res: dict, startup: dict | None, out: list[str]) -> None:
         worst = max(glm, key=lambda x: x[1])
         out.append(f"| scalar ops vs PyGLM | ≤ 2× | {min(x[1] for x in glm):.1f}× to {worst[1]:.1f}× ({worst[0]}) |")
     if startup:
-        out.append(f"| `import xyzw` | ≤ 100 ms | {startup['import_ms']} ms (NumPy {startup['import_numpy_ms']} ms of it) |")
+        out.append(f"| `import xyzw` (from bytecode, as installed) | ≤ 100 ms | {startup['import_ms']} ms (NumPy {startup['import_numpy_ms']} ms of it) |")
         out.append(f"| first call of each op in a new process, empty HOME, over its second call | ≤ 5 ms | at most {startup['first_call_extra_ms_max']} ms |")
         out.append(
             f"| a script of 8 ops on 10⁶ elements, cold over warm | ≤ 1.2× | {startup['cold_over_warm']}× "

@@ -3,7 +3,9 @@ a new process, files written by computing, and peak memory.
 
     .venv/bin/python bench/startup_memory.py [--runs 8]
 
-- ``import xyzw``: wall time of the import in a fresh interpreter, best of ``runs``, and NumPy's share.
+- ``import xyzw``: wall time of the import in a fresh interpreter, best of ``runs``, and NumPy's share, as an
+  installed package imports: from bytecode (``PYTHONDONTWRITEBYTECODE`` is dropped and one import runs first
+  to write it; a wheel's install writes it too).
 - First calls: in a fresh interpreter with an empty ``HOME`` (and no cache folder), each of eight batch
   operations on 10⁶ elements timed on its first and its second call; the extra time of the first call, and
   the script of all eight cold against the same script run again in the same process (warm).
@@ -79,7 +81,9 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--runs", type=int, default=8)
     args = ap.parse_args()
-    imports = [_run(_IMPORT) for _ in range(args.runs)]
+    with_bytecode = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
+    _run(_IMPORT, with_bytecode)  # writes the bytecode of any module that has none yet
+    imports = [_run(_IMPORT, with_bytecode) for _ in range(args.runs)]
     numpy_s, total_s = min(imports, key=lambda r: r[1])
     with tempfile.TemporaryDirectory() as home:
         env = {**os.environ, "HOME": home, "XDG_CACHE_HOME": os.path.join(home, ".cache")}

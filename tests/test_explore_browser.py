@@ -152,7 +152,7 @@ def test_every_view_responds(page, artifacts):
     slerp = xw.Euler.from_rotation(a.slerp(b, 0.25), "YXZ", frame="intrinsic", degrees=True).angles
     np.testing.assert_allclose(numbers(eb.text(page, "slerp-hpb")), slerp, atol=0.006)
     page.find_element("id", "interpolation-section").screenshot(str(artifacts / "interpolation.png"))
-    eb.set_field(page, "convention", "Direct3D")
+    eb.set_field(page, "convention", "DirectX")
     assert "+z" in eb.text(page, "camera-note")
     eb.set_field(page, "camera-mode", "vrp")
     page.find_element("id", "camera-section").screenshot(str(artifacts / "camera.png"))

@@ -18,12 +18,15 @@ from xyzw.interop.frames import FrameGraph
 from xyzw.types.camera import Camera, Projection, Viewport
 from xyzw.types.transform import Transform
 
-# engine conventions of camera space and depth: (forward axis of view space, NDC depth range)
+# engine conventions of camera space and depth: (forward axis of view space, NDC depth range near -> far)
 CONVENTIONS: dict[str, tuple[str, tuple[float, float]]] = {
     "OpenGL": ("-z", (-1.0, 1.0)),
-    "Direct3D": ("+z", (0.0, 1.0)),
+    "DirectX": ("+z", (0.0, 1.0)),  # left-handed view space, D3D's depth 0..1
     "Vulkan / WebGPU": ("-z", (0.0, 1.0)),
-    "Unity": ("-z", (-1.0, 1.0)),
+    "Unity": ("-z", (-1.0, 1.0)),  # Camera.worldToCameraMatrix / projectionMatrix follow OpenGL's convention
+    "Unreal": ("+z", (1.0, 0.0)),  # left-handed view space, reversed-Z depth
+    "Blender": ("-z", (-1.0, 1.0)),  # cameras look down their local -z
+    "glTF": ("-z", (-1.0, 1.0)),  # cameras look down -z; the projection of the specification
     "Reversed-Z": ("-z", (1.0, 0.0)),
 }
 CAMERA_MODES = ("look-at", "vrp")

@@ -214,3 +214,14 @@ def test_explore_refuses_a_bad_port_in_one_line():
 def test_a_missing_extra_is_named(code, message):
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
     assert r.returncode == 1 and message in r.stderr
+
+
+def test_a_slider_and_its_number_field_show_one_value():
+    r = model.interpolation({"a-heading-range": "42", "a-heading": "-60"}, "a-heading-range")
+    assert r.values["a-heading"] == "42" and "a-heading-range" not in r.values
+    r = model.interpolation({"t": "0.25"}, "t")
+    assert r.values["t-range"] == "0.25" and "t" not in r.values
+    r = spaces.hierarchy({"joint-2-range": "15"}, "joint-2-range")
+    assert r.values["joint-2"] == "15" and "joint-2-range" not in r.values
+    r = model.orientation({"pitch-range": "33", "heading": "1", "bank": "2"}, "pitch-range")
+    assert r.values["pitch"] == "33" and "pitch-range" not in r.values

@@ -242,6 +242,8 @@ def interpolation(form: Mapping[str, str], trigger: str | None = None) -> Result
             for i, k in enumerate(ANGLE_FIELDS)
         ]
         ends[end] = Euler.heading_pitch_bank(*np.radians(got))
+        for k, value in zip(ANGLE_FIELDS, got, strict=True):  # a number field and its slider show one value
+            r.values[f"{end}-{k}"] = r.values[f"{end}-{k}-range"] = short(value)
 
     def unit(s: str) -> float:
         t = number(s, "t")
@@ -250,7 +252,9 @@ def interpolation(form: Mapping[str, str], trigger: str | None = None) -> Result
         return t
 
     t = read(form, r.errors, "t", unit, 0.5)
-    r.values = {k: f"{t:g}" for k in ("t", "t-range") if k != trigger and "t" not in r.errors}
+    r.values["t"] = r.values["t-range"] = short(t)
+    for typed in (trigger or "", *r.errors):  # what the user is typing, or typed wrong, stays as typed
+        r.values.pop(typed, None)
     a, b = ends["a"], ends["b"]
     ts = np.linspace(0.0, 1.0, PATH_SAMPLES)
     lerp_path = a.lerp(b, ts).to_rotation()

@@ -262,3 +262,20 @@ def test_twists_put_the_translation_first_and_perturb_on_the_right():
     R, d = xw.Rotation.about_x(0.4), np.array([0.0, 0.1, 0.0])
     assert R.plus(d).allclose(R @ xw.Rotation.exp(d), atol=1e-15)
     np.testing.assert_allclose(R.plus(d).minus(R), d, atol=1e-15)
+
+
+@pytest.mark.parametrize("engine", ["OpenGL", "DirectX", "Vulkan / WebGPU", "Unity", "Unreal", "Blender", "glTF", "Reversed-Z"])
+def test_the_explorers_engine_conventions_are_a_forward_axis_and_a_depth_range(engine):
+    """(forward, (d_near, d_far)): a point d in front has view z = −d ("-z") or +d ("+z"); its NDC depth is
+    d_near at d = near and d_far at d = far."""
+    from xyzw.apps.explore.spaces import CONVENTIONS
+
+    forward, (d_near, d_far) = CONVENTIONS[engine]
+    cam = xw.Camera.look_at([0.0, 0, 5], [0.0, 0, 0], [0.0, 1, 0], forward=forward)
+    proj = xw.Projection.perspective(np.radians(60), 1.0, 0.5, 20.0, forward=forward, depth_range=(d_near, d_far))
+    ahead = np.array([[0.0, 0, 4.5], [0.0, 0, -15.0]])  # near and far along the view direction
+    z = cam.view.apply_points(ahead)[:, 2]
+    np.testing.assert_allclose(z, [-0.5, -20.0] if forward == "-z" else [0.5, 20.0], atol=1e-12)
+    _, depth, visible = xw.project(ahead, cam, proj, xw.Viewport(10, 10))
+    np.testing.assert_allclose(depth, [d_near, d_far], atol=1e-12)
+    assert np.all(visible)

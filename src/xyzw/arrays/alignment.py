@@ -27,13 +27,17 @@ def _pair_array(x: Any, name: str) -> Any:
         arr = None
     if arr is None or np.ndim(arr) > 2:
         raise ShapeError(f"Expected input `{name}` to have shape (N, 3) or (3,), got {np.shape(x)}")
-    return np.asarray(_checks.to_numpy(arr), dtype=np.float64)
+    return np.asarray(_checks.to_numpy(arr))
 
 
-def _pairs(a: Any, b: Any, weights: Any) -> tuple[Any, Any, Any]:
+def _pairs(a: Any, b: Any, weights: Any) -> tuple[Any, Any, Any, Any]:
+    """``a`` and ``b`` as float64 ``(N, 3)``, the weights ``(N,)`` and the dtype of the result (a float32
+    ``a`` and ``b`` give float32)."""
     if np.ndim(a) > 2 and np.ndim(b) > 2:  # one set of pairs per call: no batches of problems
         raise ShapeError(f"Expected inputs `a` and `b` to have shape (N, 3) or (3,), got {np.shape(a)} and {np.shape(b)}")
-    aa, bb = (np.atleast_2d(_pair_array(x, name)) for x, name in ((a, "a"), (b, "b")))
+    given = [np.atleast_2d(_pair_array(x, name)) for x, name in ((a, "a"), (b, "b"))]
+    dtype = np.result_type(*given)
+    aa, bb = (g.astype(np.float64) for g in given)
     if aa.shape != bb.shape:
         raise ShapeError(f"Expected inputs `a` and `b` to have same shapes (N, 3) or (3,), got {np.shape(a)} and {np.shape(b)}")
     n = len(aa)
@@ -47,7 +51,7 @@ def _pairs(a: Any, b: Any, weights: Any) -> tuple[Any, Any, Any]:
             raise ShapeError(f"Expected `weights` to have number of values equal to the number of pairs ({n}), got {len(w)}")
         if np.isnan(w).any() or (w < 0).any():
             raise XyzwError("`weights` may not contain negative values or NaN (one may be +inf: that pair is then exact)")
-    return aa, bb, w
+    return aa, bb, w, dtype
 
 
 def _quat_of_matrix(m: Any) -> Any:
@@ -67,13 +71,12 @@ def align_vectors(a: Any, b: Any, weights: Any = None, *, return_sensitivity: bo
     """(wxyz, rssd) or (wxyz, rssd, sensitivity) of the rotation with a ≈ R b (see the module docstring).
 
     It is solved in float64; float32 vectors (both ``a`` and ``b``) give a float32 rotation and sensitivity."""
-    out = _align(a, b, weights, return_sensitivity)
-    dtype = np.result_type(_checks.float_array(a, "a", (3,)).dtype, _checks.float_array(b, "b", (3,)).dtype)
+    aa, bb, w, dtype = _pairs(a, b, weights)
+    out = _align(aa, bb, w, return_sensitivity)
     return tuple(np.asarray(x).astype(dtype, copy=False) if isinstance(x, np.ndarray) else x for x in out)
 
 
-def _align(a: Any, b: Any, weights: Any, return_sensitivity: bool) -> tuple[Any, ...]:
-    aa, bb, w = _pairs(a, b, weights)
+def _align(aa: Any, bb: Any, w: Any, return_sensitivity: bool) -> tuple[Any, ...]:
     n = len(aa)
     inf = np.isinf(w)
     if inf.sum() > 1:

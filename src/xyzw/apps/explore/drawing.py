@@ -6,6 +6,7 @@ computed; the page only shows the SVG.
 
 from __future__ import annotations
 
+import functools
 import html
 from typing import Any
 
@@ -67,11 +68,18 @@ def aeroplane_scene(rotation: Rotation, size: tuple[int, int] = SIZE) -> tuple[S
     T = Transform.from_rotation(rotation)
     g.add("object", parent="world", T_parent_child=T)
     scene = Scene(cam, proj, vp, g, background=(0.98, 0.98, 1.0))
-    scene.add(grid(6, 6, color=(0.8, 0.8, 0.82)), "world")
-    scene.add(Lines(np.eye(3)[:, None, :] * [[0.0], [3.2]], np.full((3, 3), 0.7)), "world", width=1)
-    scene.add(aeroplane(scale=1.0), "object")
+    ground, world_axes, plane = _aeroplane_parts()
+    scene.add(ground, "world")
+    scene.add(world_axes, "world", width=1)
+    scene.add(plane, "object")
     scene.add_gizmo("object", 2.6, 3)
     return scene, T
+
+
+@functools.cache
+def _aeroplane_parts() -> tuple[Lines, Lines, Mesh]:
+    """The grid, the world's axes and the aeroplane: the same in every drawing, made once."""
+    return grid(6, 6, color=(0.8, 0.8, 0.82)), Lines(np.eye(3)[:, None, :] * [[0.0], [3.2]], np.full((3, 3), 0.7)), aeroplane(scale=1.0)
 
 
 def orientation_svg(rotation: Rotation, size: tuple[int, int] = SIZE) -> str:

@@ -16,7 +16,6 @@ from typing import Any
 
 import numpy as np
 
-from xyzw.errors import XyzwError
 from xyzw.types.euler import Euler
 from xyzw.types.rotation import Rotation
 
@@ -84,7 +83,7 @@ def read(form: Mapping[str, str], errors: dict[str, str], key: str, parse: Calla
         return default
     try:
         return parse(form.get(key, ""))
-    except (FieldError, XyzwError, ValueError) as exc:
+    except ValueError as exc:  # FieldError and every XyzwError are ValueErrors
         errors[key] = str(exc)
         return default
 
@@ -182,10 +181,10 @@ def orientation(form: Mapping[str, str], trigger: str | None = None) -> Result:
             rotation = Euler(np.radians(angles), seq, frame=frame).to_rotation()
     if rotation is None:  # a bad field: keep the last good rotation
         rotation = state if state is not None else Euler(np.radians(DEFAULT_ANGLES), "YXZ", frame="intrinsic").to_rotation()
-    if angles is None:
-        angles = np.asarray(Euler.from_rotation(rotation, seq, frame=frame, degrees=True).angles, float)
-    euler = Euler(np.radians(angles), seq, frame=frame)
     canonical = Euler.from_rotation(rotation, seq, frame=frame, degrees=True)
+    if angles is None:
+        angles = np.asarray(canonical.angles, float)
+    euler = Euler(np.radians(angles), seq, frame=frame)
     locked = bool(euler.gimbal_locked())
 
     m = rotation.as_matrix()

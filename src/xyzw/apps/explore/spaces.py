@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Mapping
 from functools import partial
@@ -9,6 +10,7 @@ from typing import Any
 
 import numpy as np
 
+from xyzw.apps.demo import build_scene
 from xyzw.apps.explore import drawing
 from xyzw.apps.explore.model import FieldError, Result, choice, matrix, mirrored, number, numbers, read, row
 from xyzw.apps.render import pipeline as pl
@@ -18,7 +20,9 @@ from xyzw.interop.frames import FrameGraph
 from xyzw.types.camera import Camera, Projection, Viewport
 from xyzw.types.transform import Transform
 
-# engine conventions of camera space and depth: (forward axis of view space, NDC depth range near -> far)
+# Engine conventions of camera space and depth, (forward, (d_near, d_far)): a point at distance d in front of
+# the camera has view-space z = −d for forward "-z" and z = +d for "+z"; its NDC depth is d_near at d = near
+# and d_far at d = far (tests/test_conventions.py pins both for each entry).
 CONVENTIONS: dict[str, tuple[str, tuple[float, float]]] = {
     "OpenGL": ("-z", (-1.0, 1.0)),
     "DirectX": ("+z", (0.0, 1.0)),  # left-handed view space, D3D's depth 0..1
@@ -96,9 +100,7 @@ def camera(form: Mapping[str, str], trigger: str | None = None) -> Result:
     proj = Projection.perspective(math.radians(fov), w / h, near, far, forward=forward, depth_range=depth)
     vp = Viewport(w, h)
 
-    from xyzw.apps.demo import build_scene
-
-    base, graph = build_scene(width=w, height=h)
+    base, graph = _built_in_scene()
     scene = Scene(cam, proj, vp, graph, background=base.background)
     scene.meshes, scene.lines = base.meshes, base.lines
 
@@ -124,6 +126,12 @@ def camera(form: Mapping[str, str], trigger: str | None = None) -> Result:
         r.text[f"space-{name}"] = row(spaces[name]) if name in spaces else "behind the camera (w ≤ 0): no NDC or pixel"
     r.data = {"scene": scene, "point_world": p_world, "camera": cam, "projection": proj}
     return r
+
+
+@functools.cache
+def _built_in_scene() -> tuple[Scene, FrameGraph]:
+    """The demo's scene, built once: its meshes, lines and frames never change (only the camera does)."""
+    return build_scene(width=CAMERA_SIZE[0], height=CAMERA_SIZE[1])
 
 
 def _default_camera(mode: str, forward: str) -> Camera:

@@ -271,7 +271,8 @@ def page() -> str:
         '<!doctype html><html lang="en"><head><meta charset="utf-8"><title>xyzw explorer</title>'
         f'<meta name="viewport" content="width=device-width"><link rel="icon" href="{ICON}"><style>{STYLE}</style>'
         '<script src="/static/htmx.min.js"></script></head>'
-        f"<body><header><strong>xyzw explorer</strong> — every number and pixel computed by xyzw · {nav}</header>"
+        f"<body><header><strong>xyzw explorer</strong> — every number and pixel computed by xyzw · {nav}"
+        '<span id="explorer-status" class="error" role="alert"></span></header>'
         f'{body}<script src="/static/explore.js"></script></body></html>'
     )
 

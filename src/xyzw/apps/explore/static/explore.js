@@ -16,3 +16,8 @@ document.body.addEventListener("xyzw-update", function (event) {
   });
   document.body.dataset.updates = String(Number(document.body.dataset.updates || 0) + 1);
 });
+// an update the server could not make (a fault of the explorer, not of the input): say so on the page
+document.body.addEventListener("xyzw-error", function (event) {
+  var el = document.getElementById("explorer-status");
+  if (el) { el.textContent = "update failed: " + ((event.detail || {}).message || "unknown error"); }
+});

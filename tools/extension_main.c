@@ -249,15 +249,23 @@ static PyObject *run(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
  * A fast method is a method descriptor of a value type. Called on operands of the exact types of one of its
  * cases, single float64 values (their floats in the slot `_c`) with no frame tags and, for transforms, a
  * kind its table knows, it reads the floats, runs the kernel's compute function and makes the result
- * through the type's allocator and the generic attribute setter (no offsets, no reference counts by hand).
+ * through the type's allocator. Slots are read and written through the types' own data descriptors, found
+ * once when the method is made (no offsets, no reference counts by hand, no attribute lookup per call).
  * Anything else, it hands to the Python method, whose numbers, errors and frame checks it shares. */
 #define MAX_CASES 4
 
 typedef struct {
-    PyObject *other;  /* the second operand's type; NULL for a method of one operand */
-    PyObject *result; /* the result's type */
-    PyObject *kinds;  /* NULL, or (members, table): table[self.kind] or table[self.kind][other.kind], the result's kind or None */
-    PyObject *self_tags, *other_tags, *result_tags; /* the tag slots of each type (its `_TAGS`) */
+    PyObject *type;  /* the exact type */
+    PyObject *c;     /* the data descriptor of its `_c` */
+    PyObject *tags;  /* the data descriptors of its tag slots (its `_TAGS`), a tuple */
+    PyObject *kind;  /* the data descriptor of its `kind`, or NULL where no kind is read or written */
+} tinfo_t;
+
+typedef struct {
+    tinfo_t other;   /* other.type NULL for a method of one operand */
+    tinfo_t result;
+    PyObject *kinds; /* NULL, or (members, table): table[self.kind] or table[self.kind][other.kind], the result's kind or None */
+    tinfo_t self;
     int entry, nonzero;
 } fcase_t;
 
@@ -276,13 +284,21 @@ static int n_fast = 0;
 
 static PyObject *S_c, *S_kind, *S_TAGS;
 
+/* a slot's value through its descriptor; NULL, with no error set, when it is not set */
+static PyObject *slot_get(PyObject *descr, PyObject *obj) {
+    PyObject *v = Py_TYPE(descr)->tp_descr_get(descr, obj, (PyObject *)Py_TYPE(obj));
+    if (v == NULL) PyErr_Clear();
+    return v;
+}
+
+static int slot_set(PyObject *descr, PyObject *obj, PyObject *value) {
+    return Py_TYPE(descr)->tp_descr_set(descr, obj, value);
+}
+
 static int tags_clear(PyObject *obj, PyObject *tags) {
     for (Py_ssize_t i = 0; i < PyTuple_GET_SIZE(tags); i++) {
-        PyObject *v = PyObject_GetAttr(obj, PyTuple_GET_ITEM(tags, i));
-        if (v == NULL) {
-            PyErr_Clear();
-            return 0;
-        }
+        PyObject *v = slot_get(PyTuple_GET_ITEM(tags, i), obj);
+        if (v == NULL) return 0;
         const int none = v == Py_None;
         Py_DECREF(v);
         if (!none) return 0;
@@ -291,12 +307,9 @@ static int tags_clear(PyObject *obj, PyObject *tags) {
 }
 
 /* the floats of one value's `_c` into x; 0 when it holds anything else (a batch: None) */
-static int read_floats(PyObject *obj, int width, double *x) {
-    PyObject *c = PyObject_GetAttr(obj, S_c);
-    if (c == NULL) {
-        PyErr_Clear();
-        return 0;
-    }
+static int read_floats(PyObject *descr, PyObject *obj, int width, double *x) {
+    PyObject *c = slot_get(descr, obj);
+    if (c == NULL) return 0;
     int ok = PyTuple_CheckExact(c) && PyTuple_GET_SIZE(c) == width;
     for (int j = 0; ok && j < width; j++) {
         PyObject *v = PyTuple_GET_ITEM(c, j);
@@ -307,30 +320,36 @@ static int read_floats(PyObject *obj, int width, double *x) {
     return ok;
 }
 
+/* the position of obj's kind among the members (by identity), or -1 */
+static Py_ssize_t kind_at(PyObject *descr, PyObject *obj, PyObject *members) {
+    PyObject *k_obj = slot_get(descr, obj);
+    if (k_obj == NULL) return -1;
+    Py_ssize_t at = -1;
+    for (Py_ssize_t m = 0; m < PyTuple_GET_SIZE(members); m++)
+        if (PyTuple_GET_ITEM(members, m) == k_obj) at = m;
+    Py_DECREF(k_obj);
+    return at;
+}
+
 /* the result, or NULL: with an error set, it is raised; without one, the Python method takes the call */
 static PyObject *fast_try(fast_t *f, PyObject *const *args, Py_ssize_t nargs) {
     if ((PyObject *)Py_TYPE(args[0]) != f->owner) return NULL;
     for (int i = 0; i < f->n_cases; i++) {
         const fcase_t *c = &f->cases[i];
-        if (c->other == NULL ? nargs != 1 : (nargs != 2 || (PyObject *)Py_TYPE(args[1]) != c->other)) continue;
+        const int two = c->other.type != NULL;
+        if (two ? (nargs != 2 || (PyObject *)Py_TYPE(args[1]) != c->other.type) : nargs != 1) continue;
         const entry_t *e = &ENTRIES[c->entry];
         const compute_t *k = &COMPUTES[c->entry];
         double x[40], out[24];
         if (k->n_in > 40 || k->n_out > 24) return NULL;
-        if (!read_floats(args[0], e->widths[0], x)) return NULL;
-        if (c->other != NULL && !read_floats(args[1], e->widths[1], x + e->widths[0])) return NULL;
-        if (!tags_clear(args[0], c->self_tags) || (c->other != NULL && !tags_clear(args[1], c->other_tags))) return NULL;
+        if (!read_floats(c->self.c, args[0], e->widths[0], x)) return NULL;
+        if (two && !read_floats(c->other.c, args[1], e->widths[1], x + e->widths[0])) return NULL;
+        if (!tags_clear(args[0], c->self.tags) || (two && !tags_clear(args[1], c->other.tags))) return NULL;
         PyObject *kind = NULL;
         if (c->kinds != NULL) { /* (members, table): the kinds by identity, the result's kind by their positions */
-            PyObject *members = PyTuple_GET_ITEM(c->kinds, 0), *table = PyTuple_GET_ITEM(c->kinds, 1);
-            PyObject *row = table;
-            for (int side = 0; side < (c->other != NULL ? 2 : 1); side++) {
-                PyObject *k_obj = PyObject_GetAttr(args[side], S_kind);
-                if (k_obj == NULL) return NULL;
-                Py_ssize_t at = -1;
-                for (Py_ssize_t m = 0; m < PyTuple_GET_SIZE(members); m++)
-                    if (PyTuple_GET_ITEM(members, m) == k_obj) at = m;
-                Py_DECREF(k_obj);
+            PyObject *members = PyTuple_GET_ITEM(c->kinds, 0), *row = PyTuple_GET_ITEM(c->kinds, 1);
+            for (int side = 0; side < 1 + two; side++) {
+                const Py_ssize_t at = kind_at(side ? c->other.kind : c->self.kind, args[side], members);
                 if (at < 0 || !PyTuple_Check(row) || at >= PyTuple_GET_SIZE(row)) return NULL;
                 row = PyTuple_GET_ITEM(row, at);
             }
@@ -346,7 +365,7 @@ static PyObject *fast_try(fast_t *f, PyObject *const *args, Py_ssize_t nargs) {
         double spread = 0.0; /* NaN exactly when an output is inf or NaN: the Python method raises the overflow */
         for (int j = 0; j < k->n_out; j++) spread += out[j] - out[j];
         if (spread != 0.0) return NULL;
-        PyTypeObject *rt = (PyTypeObject *)c->result;
+        PyTypeObject *rt = (PyTypeObject *)c->result.type;
         PyObject *obj = rt->tp_alloc(rt, 0);
         if (obj == NULL) return NULL;
         PyObject *floats = PyTuple_New(k->n_out);
@@ -356,11 +375,11 @@ static PyObject *fast_try(fast_t *f, PyObject *const *args, Py_ssize_t nargs) {
             if (v == NULL) ok = 0;
             else PyTuple_SET_ITEM(floats, j, v);
         }
-        ok = ok && PyObject_GenericSetAttr(obj, S_c, floats) == 0;
+        ok = ok && slot_set(c->result.c, obj, floats) == 0;
         Py_XDECREF(floats);
-        for (Py_ssize_t j = 0; ok && j < PyTuple_GET_SIZE(c->result_tags); j++)
-            ok = PyObject_GenericSetAttr(obj, PyTuple_GET_ITEM(c->result_tags, j), Py_None) == 0;
-        if (ok && kind != NULL) ok = PyObject_GenericSetAttr(obj, S_kind, kind) == 0;
+        for (Py_ssize_t j = 0; ok && j < PyTuple_GET_SIZE(c->result.tags); j++)
+            ok = slot_set(PyTuple_GET_ITEM(c->result.tags, j), obj, Py_None) == 0;
+        if (ok && kind != NULL) ok = slot_set(c->result.kind, obj, kind) == 0;
         if (!ok) {
             Py_DECREF(obj);
             return NULL;
@@ -399,14 +418,45 @@ typedef PyObject *(*fast_fn)(PyObject *, PyObject *const *, Py_ssize_t, PyObject
 static const fast_fn FAST_FNS[MAX_FAST] = {fast_0, fast_1, fast_2, fast_3, fast_4, fast_5, fast_6, fast_7, fast_8, fast_9,
     fast_10, fast_11, fast_12, fast_13, fast_14, fast_15, fast_16, fast_17, fast_18, fast_19, fast_20, fast_21, fast_22, fast_23};
 
-static PyObject *tags_of(PyObject *type) {
-    PyObject *tags = PyObject_GetAttr(type, S_TAGS);
-    if (tags != NULL && !PyTuple_Check(tags)) {
-        Py_DECREF(tags);
-        PyErr_SetString(PyExc_TypeError, "a fast method's types name their tag slots in a tuple `_TAGS`");
-        return NULL;
+/* a type's data descriptor of slot `name` (what `type.name` is for a slot of `__slots__`) */
+static PyObject *data_descriptor(PyObject *type, PyObject *name) {
+    PyObject *d = PyObject_GetAttr(type, name);
+    if (d != NULL && (Py_TYPE(d)->tp_descr_get == NULL || Py_TYPE(d)->tp_descr_set == NULL)) {
+        PyErr_Format(PyExc_TypeError, "a fast method's types keep `%U` in a slot (a data descriptor)", name);
+        Py_CLEAR(d);
     }
-    return tags;
+    return d;
+}
+
+/* the descriptors of a type's `_c`, tag slots (named by its `_TAGS`) and, with want_kind, `kind` */
+static int tinfo_make(tinfo_t *t, PyObject *type, int want_kind) {
+    t->type = type;
+    Py_INCREF(type);
+    if ((t->c = data_descriptor(type, S_c)) == NULL) return -1;
+    PyObject *names = PyObject_GetAttr(type, S_TAGS);
+    if (names == NULL) return -1;
+    if (!PyTuple_Check(names)) {
+        Py_DECREF(names);
+        PyErr_SetString(PyExc_TypeError, "a fast method's types name their tag slots in a tuple `_TAGS`");
+        return -1;
+    }
+    t->tags = PyTuple_New(PyTuple_GET_SIZE(names));
+    for (Py_ssize_t i = 0; t->tags != NULL && i < PyTuple_GET_SIZE(names); i++) {
+        PyObject *d = data_descriptor(type, PyTuple_GET_ITEM(names, i));
+        if (d == NULL) Py_CLEAR(t->tags);
+        else PyTuple_SET_ITEM(t->tags, i, d);
+    }
+    Py_DECREF(names);
+    if (t->tags == NULL) return -1;
+    if (want_kind && (t->kind = data_descriptor(type, S_kind)) == NULL) return -1;
+    return 0;
+}
+
+static void tinfo_clear(tinfo_t *t) {
+    Py_CLEAR(t->type);
+    Py_CLEAR(t->c);
+    Py_CLEAR(t->tags);
+    Py_CLEAR(t->kind);
 }
 
 /* fast_method(owner, name, doc, fallback, cases): the method descriptor of `owner` named `name`; each case is
@@ -443,10 +493,13 @@ static PyObject *fast_method(PyObject *self, PyObject *args) {
         }
         c->entry = entry;
         c->nonzero = nonzero;
-        c->other = other == Py_False ? NULL : other == Py_None ? owner : other;
-        c->result = result == Py_None ? owner : result;
-        Py_XINCREF(c->other);
-        Py_INCREF(c->result);
+        PyObject *other_type = other == Py_False ? NULL : other == Py_None ? owner : other;
+        PyObject *result_type = result == Py_None ? owner : result;
+        if ((other_type != NULL) + 1 != ENTRIES[entry].n_in || !PyType_Check(result_type) || (other_type != NULL && !PyType_Check(other_type))) {
+            PyErr_Format(PyExc_TypeError, "fast method case %zd does not fit compiled kernel %d (%s)", i, entry, LOOP_SIGNATURES[entry]);
+            ok = 0;
+            break;
+        }
         if (kinds != Py_None) {
             if (!PyTuple_Check(kinds) || PyTuple_GET_SIZE(kinds) != 2) {
                 PyErr_SetString(PyExc_TypeError, "a fast method's kinds are (members, table)");
@@ -456,27 +509,22 @@ static PyObject *fast_method(PyObject *self, PyObject *args) {
             c->kinds = kinds;
             Py_INCREF(kinds);
         }
-        if ((c->other != NULL) + 1 != ENTRIES[entry].n_in || !PyType_Check(c->result) || (c->other != NULL && !PyType_Check(c->other))) {
-            PyErr_Format(PyExc_TypeError, "fast method case %zd does not fit compiled kernel %d (%s)", i, entry, LOOP_SIGNATURES[entry]);
+        const int with_kind = kinds != Py_None;
+        if (tinfo_make(&c->self, owner, with_kind) < 0 || tinfo_make(&c->result, result_type, with_kind) < 0 ||
+            (other_type != NULL && tinfo_make(&c->other, other_type, with_kind) < 0)) {
             ok = 0;
             break;
         }
-        c->self_tags = tags_of(owner);
-        c->other_tags = c->other == NULL ? PyTuple_New(0) : tags_of(c->other);
-        c->result_tags = tags_of(c->result);
-        if (!c->self_tags || !c->other_tags || !c->result_tags) ok = 0;
     }
     PyObject *name_bytes = ok ? PyUnicode_AsUTF8String(name) : NULL;
     PyObject *doc_bytes = name_bytes ? PyUnicode_AsUTF8String(doc) : NULL;
     if (!ok || doc_bytes == NULL) {
         for (int i = 0; i < MAX_CASES; i++) {
             fcase_t *c = &f.cases[i];
-            Py_XDECREF(c->other);
-            Py_XDECREF(c->result);
+            tinfo_clear(&c->self);
+            tinfo_clear(&c->other);
+            tinfo_clear(&c->result);
             Py_XDECREF(c->kinds);
-            Py_XDECREF(c->self_tags);
-            Py_XDECREF(c->other_tags);
-            Py_XDECREF(c->result_tags);
         }
         Py_XDECREF(name_bytes);
         return NULL;

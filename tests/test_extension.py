@@ -251,3 +251,57 @@ def test_the_dispatch_takes_the_extension_for_batches(monkeypatch):
     xw.Rotation.random((7,), rng=0) @ xw.Rotation.random((7,), rng=1)
     assert 7 in seen
     assert lift.flatten is not None and dispatch is not None
+
+
+FINITE_FLOATS_CASES = [
+    np.array([1.0, 2.0, 3.0]),
+    np.array([1.0, 2.0, 3.0], dtype=np.float32),
+    np.array([[1.0, 2.0, 3.0]]),
+    np.arange(6.0)[::2],  # strided
+    np.array([1.0, 2.0, 3.0]).astype(">f8"),  # another byte order
+    np.array([1.0, np.nan, 3.0]),
+    np.array([1.0, np.inf, 3.0]),
+    np.array([1e308, 1e308, 1.0]),  # finite, but the sum overflows
+    np.ma.array([1.0, 2.0, 3.0]),  # a subclass
+    [1.0, 2.0, 3.0],
+    (1.0, 2.0, 3.0),
+    [1, 2, 3],
+    (1, 2.0, 3.0),
+    [1, 2.0, True],
+    [10**400, 1.0, 1.0],
+    [np.float64(1.0), 2.0, 3.0],
+    [1.0, -0.0, float("nan")],
+    (1.0, 2.0),
+    [1.0, 2.0, 3.0, 4.0],
+    "abc",
+    None,
+    3.0,
+]
+
+
+@needs_extension
+@pytest.mark.parametrize("x", FINITE_FLOATS_CASES, ids=lambda x: f"{type(x).__name__}:{x!r}"[:40])
+def test_the_compiled_finite_floats_answers_as_the_python_one(x):
+    from xyzw.backend import values
+
+    assert values.finite_floats is not values.finite_floats_python
+    got, want = values.finite_floats(x, 3), values.finite_floats_python(x, 3)
+    assert got == want and type(got) is type(want)
+    if got is not None:
+        assert all(type(v) is float for v in got)
+
+
+@needs_extension
+def test_a_value_maker_makes_the_value_the_python_constructor_makes():
+    from xyzw.types import rotation, transform, vector
+
+    floats = (0.5, 0.5, 0.5, 0.5)
+    made = rotation._MAKE_ONE(floats, None, None)
+    assert type(made) is xw.Rotation and made == xw.Rotation.from_quat_wxyz(floats) and made.to is None
+    m = transform._MAKE_ONE(tuple(np.eye(4).ravel().tolist()), xw.TransformKind.IDENTITY, "a", "b")
+    assert m.kind is xw.TransformKind.IDENTITY and (m.to, m.frm) == ("a", "b")
+    np.testing.assert_array_equal(m.matrix, np.eye(4))
+    p = vector._MAKE_ONE[xw.Point]((1.0, 2.0, 3.0), "world")
+    assert type(p) is xw.Point and p.frame == "world" and p == xw.Point(1.0, 2.0, 3.0, frame="world")
+    with pytest.raises(TypeError, match="takes 2 values"):
+        vector._MAKE_ONE[xw.Vector]((1.0, 2.0, 3.0))

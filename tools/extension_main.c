@@ -542,8 +542,119 @@ static PyObject *fast_method(PyObject *self, PyObject *args) {
     return PyDescr_NewMethod((PyTypeObject *)owner, &FAST_DEFS[i]);
 }
 
+/* ---- finite_floats(x, n): the n floats of one value, as xyzw.backend.values.finite_floats_python says ----
+ * x is an exact float64 NumPy vector of shape (n,) (read through the buffer protocol) or a list or tuple of n
+ * Python floats or ints; the result is the tuple of their floats when all are finite and their sum, taken
+ * left to right, does not overflow; else None (the general path checks and converts x, or says why not). */
+static PyObject *finite_floats(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
+    (void)self;
+    if (nargs != 2 || !PyLong_CheckExact(args[1])) {
+        PyErr_SetString(PyExc_TypeError, "finite_floats(x, n)");
+        return NULL;
+    }
+    const Py_ssize_t n = PyLong_AsSsize_t(args[1]);
+    if (n < 0 || n > 64) {
+        if (!PyErr_Occurred()) PyErr_SetString(PyExc_ValueError, "finite_floats: n is 0 to 64");
+        return NULL;
+    }
+    PyObject *x = args[0];
+    double v[64];
+    if (strcmp(Py_TYPE(x)->tp_name, "numpy.ndarray") == 0) {
+        Py_buffer view;
+        if (PyObject_GetBuffer(x, &view, PyBUF_RECORDS_RO) < 0) {
+            PyErr_Clear();
+            Py_RETURN_NONE;
+        }
+        const int ok = view.ndim == 1 && view.shape[0] == n && view.format != NULL && strcmp(view.format, "d") == 0;
+        for (Py_ssize_t i = 0; ok && i < n; i++) memcpy(&v[i], (const char *)view.buf + i * view.strides[0], sizeof(double));
+        PyBuffer_Release(&view);
+        if (!ok) Py_RETURN_NONE;
+    } else if ((PyList_CheckExact(x) || PyTuple_CheckExact(x)) && PySequence_Fast_GET_SIZE(x) == n) {
+        PyObject **items = PySequence_Fast_ITEMS(x);
+        for (Py_ssize_t i = 0; i < n; i++) {
+            if (PyFloat_CheckExact(items[i])) v[i] = PyFloat_AS_DOUBLE(items[i]);
+            else if (PyLong_CheckExact(items[i])) { /* [1, 0, 0, 0]: ints as floats, as NumPy converts them */
+                v[i] = PyLong_AsDouble(items[i]);
+                if (v[i] == -1.0 && PyErr_Occurred()) { /* an int beyond the float range: the general path names it */
+                    PyErr_Clear();
+                    Py_RETURN_NONE;
+                }
+            } else Py_RETURN_NONE;
+        }
+        if (PyTuple_CheckExact(x)) { /* a tuple of floats is returned as it is */
+            int all_floats = 1;
+            for (Py_ssize_t i = 0; i < n; i++) all_floats &= PyFloat_CheckExact(items[i]);
+            double s = 0.0;
+            for (Py_ssize_t i = 0; i < n; i++) s += v[i];
+            if (!(s - s == 0.0)) Py_RETURN_NONE;
+            if (all_floats) {
+                Py_INCREF(x);
+                return x;
+            }
+        }
+    } else Py_RETURN_NONE;
+    double s = 0.0; /* finite unless one is NaN or inf (or the sum overflows: the general path takes those) */
+    for (Py_ssize_t i = 0; i < n; i++) s += v[i];
+    if (!(s - s == 0.0)) Py_RETURN_NONE;
+    PyObject *res = PyTuple_New(n);
+    for (Py_ssize_t i = 0; res != NULL && i < n; i++) {
+        PyObject *f = PyFloat_FromDouble(v[i]);
+        if (f == NULL) Py_CLEAR(res);
+        else PyTuple_SET_ITEM(res, i, f);
+    }
+    return res;
+}
+
+/* ---- value makers: one value of a type from its slots' values, as the type's trusted constructor makes it ----
+ * value_maker(type, names) gives a function f(*values) that allocates an exact instance of `type` and sets
+ * its slots `names` to `values`, through the type's data descriptors found here, once. */
+static PyObject *make_value(PyObject *spec, PyObject *const *args, Py_ssize_t nargs) {
+    const Py_ssize_t n = PyTuple_GET_SIZE(spec) - 1;
+    if (nargs != n) {
+        PyErr_Format(PyExc_TypeError, "a value maker takes %zd values, got %zd", n, nargs);
+        return NULL;
+    }
+    PyTypeObject *type = (PyTypeObject *)PyTuple_GET_ITEM(spec, 0);
+    PyObject *obj = type->tp_alloc(type, 0);
+    if (obj == NULL) return NULL;
+    for (Py_ssize_t i = 0; i < n; i++) {
+        if (slot_set(PyTuple_GET_ITEM(spec, 1 + i), obj, args[i]) < 0) {
+            Py_DECREF(obj);
+            return NULL;
+        }
+    }
+    return obj;
+}
+
+static PyMethodDef MAKE_DEF = {"make_value", (PyCFunction)(void (*)(void))make_value, METH_FASTCALL, "one value from its slots' values"};
+
+static PyObject *value_maker(PyObject *self, PyObject *args) {
+    (void)self;
+    PyObject *type, *names;
+    if (!PyArg_ParseTuple(args, "O!O!", &PyType_Type, &type, &PyTuple_Type, &names)) return NULL;
+    PyObject *spec = PyTuple_New(1 + PyTuple_GET_SIZE(names));
+    if (spec == NULL) return NULL;
+    Py_INCREF(type);
+    PyTuple_SET_ITEM(spec, 0, type);
+    for (Py_ssize_t i = 0; i < PyTuple_GET_SIZE(names); i++) {
+        PyObject *name = PyTuple_GET_ITEM(names, i);
+        PyObject *d = PyUnicode_Check(name) ? data_descriptor(type, name) : NULL;
+        if (d == NULL) {
+            if (!PyErr_Occurred()) PyErr_SetString(PyExc_TypeError, "a value maker's slots are named by strings");
+            Py_DECREF(spec);
+            return NULL;
+        }
+        PyTuple_SET_ITEM(spec, 1 + i, d);
+    }
+    PyObject *f = PyCFunction_New(&MAKE_DEF, spec);
+    Py_DECREF(spec);
+    return f;
+}
+
 static PyMethodDef methods[] = {
     {"fast_method", fast_method, METH_VARARGS, "fast_method(owner, name, doc, fallback, cases): a method of one value run in C"},
+    {"finite_floats", (PyCFunction)(void (*)(void))finite_floats, METH_FASTCALL, "finite_floats(x, n): the n floats of one finite value, or None"},
+    {"value_maker", value_maker, METH_VARARGS, "value_maker(type, names): f(*values), one value of `type` with its slots `names` set"},
     {"run", (PyCFunction)(void (*)(void))run, METH_FASTCALL, "run(index, out, threads, *inputs): a compiled loop over a flat batch"},
 /*METHODS*/
     {NULL, NULL, 0, NULL},

@@ -157,6 +157,18 @@ def run(kernel: Any, flat: Any, threads: int) -> tuple[Any, bool, int, bool] | N
     return out, not bad, width, single
 
 
+def compiled_finite_floats() -> Any:
+    """The extension's :func:`xyzw.backend.values.finite_floats` (the same answers, in C), or None."""
+    return None if _EXT is None else _EXT.finite_floats
+
+
+def value_maker(cls: type, names: tuple[str, ...]) -> Any:
+    """``f(*values)``: one exact instance of ``cls`` with its slots ``names`` set to ``values``, made in C (one
+    call instead of an allocation and a setter call per slot), where the extension is built; else None (the
+    caller makes the value itself). For the types' trusted constructors: nothing is checked."""
+    return None if _EXT is None else _EXT.value_maker(cls, names)
+
+
 OWNER = None  # in a fast method's case: the class the method is defined in
 ONE_OPERAND = False  # in a fast method's case: a method of ``self`` alone
 

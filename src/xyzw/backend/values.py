@@ -11,6 +11,7 @@ from typing import Any
 import numpy as np
 
 from xyzw.backend import checks as _checks
+from xyzw.backend import extension as _extension
 from xyzw.errors import FrameMismatchError
 
 
@@ -113,9 +114,11 @@ def single_components(a: Any, shape: tuple[int, ...]) -> tuple[float, ...] | Non
     return None
 
 
-def finite_floats(x: Any, n: int) -> tuple[float, ...] | None:
+def finite_floats_python(x: Any, n: int) -> tuple[float, ...] | None:
     """The ``n`` floats of one value given as a float64 NumPy vector ``(n,)`` or a list or tuple of ``n`` Python
-    floats, when all are finite; else None (the general path checks and converts it, or says why not)."""
+    floats (or ints), when all are finite and their sum, taken left to right, does not overflow; else None (the
+    general path checks and converts it, or says why not). :data:`finite_floats` is this function, or the
+    extension's twin of it in C where that is built."""
     t = type(x)
     if t is _NDARRAY:
         if x.dtype is not _F64 or x.shape != (n,):
@@ -136,6 +139,9 @@ def finite_floats(x: Any, n: int) -> tuple[float, ...] | None:
         return None
     s = sum(c)  # finite unless one is NaN or inf (or the sum overflows: the general path takes those)
     return c if s - s == 0.0 else None
+
+
+finite_floats: Any = _extension.compiled_finite_floats() or finite_floats_python
 
 
 class NumpyLike:

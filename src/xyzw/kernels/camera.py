@@ -31,6 +31,11 @@ def look_at_rh(eye: V, target: V, up: V) -> tuple[Any, ...]:
     return view_from_axes(s, u, _vec.neg(f), eye)
 
 
+def look_at_rh_stored(eye: V, target: V, up: V) -> tuple[Any, ...]:
+    """:func:`look_at_rh` as a camera stores it: each entry + 0.0, so no entry is −0.0 (−0.0 + 0.0 = +0.0)."""
+    return tuple(x + 0.0 for x in look_at_rh(eye, target, up))
+
+
 def sin_between(a: V, b: V) -> Any:
     """sin of the angle between two non-zero directions: ‖â × b̂‖."""
     return _vec.norm(_vec.cross(_vec.normalize(a), _vec.normalize(b)))

@@ -29,10 +29,11 @@ import numpy as np
 
 from xyzw.arrays import linalg
 from xyzw.backend import checks as _checks
+from xyzw.backend import extension as _x
 from xyzw.backend import lift as _lift
 from xyzw.backend.dispatch import call, traced
 from xyzw.backend.pytree import pytree
-from xyzw.backend.values import Frozen, packed, readonly, slot_setters
+from xyzw.backend.values import Frozen, finite_floats, packed, readonly, slot_setters
 from xyzw.errors import DegenerateInputError, ShapeError, XyzwError, format_indices
 from xyzw.kernels import camera as _cam
 from xyzw.kernels import mat as _mat
@@ -128,14 +129,17 @@ class Camera(Frozen):
         rows s = f × up/‖…‖, u = s × f, −f. ``forward="+z"``: the course's camera,
         identical to ``from_vrp(eye, target − eye, up)``.
         """
-        _forward_sign(forward)
-        if forward == "-z":
-            fe, ft, fu = single3(eye), single3(target), single3(up)
+        if forward == "-z" and cls is Camera:
+            fe = finite_floats(eye, 3) or single3(eye)
+            ft = finite_floats(target, 3) or single3(target)
+            fu = finite_floats(up, 3) or single3(up)
             if fe is not None and ft is not None and fu is not None:
                 # one camera: the checks and the kernel on Python floats; anything to refuse takes the path below
                 fd = (ft[0] - fe[0], ft[1] - fe[1], ft[2] - fe[2])
                 if fd != (0.0, 0.0, 0.0) and fu != (0.0, 0.0, 0.0) and _SIN_BETWEEN.f(*fd, *fu) >= 1e-6:
-                    return cls._made(_LOOK_AT_ONE.f(*fe, *ft, *fu), forward="-z", kind=TransformKind.RIGID)
+                    view = Transform._trusted(_LOOK_AT_STORED.f(*fe, *ft, *fu), TransformKind.RIGID, "camera", "world")
+                    return _make_camera(view, "-z") if _make_camera is not None else cls._made_from(view, "-z")
+        _forward_sign(forward)
         e = _v3(eye, "eye")
         t = _v3(target, "target")
         up_a = _v3(up, "up")
@@ -156,9 +160,13 @@ class Camera(Frozen):
 
     @classmethod
     def _made(cls, m: Any, *, forward: str, kind: TransformKind) -> Camera:
-        obj = object.__new__(cls)
         m = tuple([v + 0.0 for v in m]) if type(m) is tuple else m + 0.0  # no -0.0 entries (0.0 + -0.0 is 0.0)
-        _set_view(obj, Transform._trusted(m, kind, "camera", "world"))
+        return cls._made_from(Transform._trusted(m, kind, "camera", "world"), forward)
+
+    @classmethod
+    def _made_from(cls, view: Transform, forward: str) -> Camera:
+        obj = object.__new__(cls)
+        _set_view(obj, view)
         _set_forward_axis(obj, forward)
         return obj
 
@@ -212,11 +220,12 @@ class Camera(Frozen):
 
 # one camera: the kernels as functions of the floats of eye, target and up (the extension's, where it is built)
 _SIN_BETWEEN = traced(_cam.sin_between, (3, 3))
-_LOOK_AT_ONE = traced(_cam.look_at_rh, (3, 3, 3))
+_LOOK_AT_STORED = traced(_cam.look_at_rh_stored, (3, 3, 3))
 _DEPTH_RANGES = {(-1.0, 1.0): (-1.0, 1.0), (0.0, 1.0): (0.0, 1.0), (1.0, 0.0): (1.0, 0.0)}
 
 
 _set_view, _set_forward_axis = slot_setters(Camera, "view", "forward_axis")
+_make_camera = _x.value_maker(Camera, ("view", "forward_axis"))  # one camera from its view, in C (None: not built)
 
 
 @pytree(leaves=("matrix",), static=("forward", "depth_range", "near", "far", "kind"))

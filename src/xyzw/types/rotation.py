@@ -201,6 +201,8 @@ class Rotation(Lazy):
     @classmethod
     def _trusted(cls, wxyz: Any, to: str | None = None, frm: str | None = None) -> Rotation:
         """From trusted unit quaternions ``(..., 4)`` or, for one float64 rotation, a tuple of its floats."""
+        if cls is Rotation and type(wxyz) is tuple and _MAKE_ONE is not None:
+            return _MAKE_ONE(wxyz, to, frm)  # type: ignore[no-any-return]
         obj = _new(cls)
         if type(wxyz) is tuple:  # one rotation's floats (the scalar path: as Lazy._store does, without the calls)
             _set_floats(obj, wxyz)
@@ -412,18 +414,18 @@ class Rotation(Lazy):
 
         ``seq`` may also name one or two axes (``"Z"``, ``"XY"``), with angles ``(..., len(seq))`` (one
         axis: a single number too): the rotations about them in the same order and frame."""
-        if type(seq) is str and len(seq) in (1, 2):
-            return _short_euler(cls, angles, seq, frame, degrees)
-        if degrees is not False:
-            return _ABOVE["euler"](angles, seq, frame=frame, degrees=degrees).to_rotation()  # type: ignore[no-any-return]
-        if type(angles) is _NDARRAY and angles.shape == (3,) and angles.dtype is _F64:
+        if type(angles) is _NDARRAY and degrees is False and type(seq) is str and type(frame) is str:
             # one float64 triple of a convention seen before (as given): its floats through the kernel
-            one = _EULER_ONE.get((seq, frame)) if type(seq) is str and type(frame) is str else None
-            if one is not None:
+            one = _EULER_ONE.get((seq, frame))
+            if one is not None and angles.shape == (3,) and angles.dtype is _F64:
                 c = angles.tolist()
                 s = c[0] + c[1] + c[2]
                 if s - s == 0.0:  # finite (an inf or NaN, or an overflowing sum, takes the checks below)
                     return cls._trusted(one.f(*c))
+        if type(seq) is str and len(seq) in (1, 2):
+            return _short_euler(cls, angles, seq, frame, degrees)
+        if degrees is not False:
+            return _ABOVE["euler"](angles, seq, frame=frame, degrees=degrees).to_rotation()  # type: ignore[no-any-return]
         axes = parse_seq(seq)[1]
         f = parse_frame(frame)
         c = finite_floats(angles, 3)
@@ -773,6 +775,7 @@ _new = object.__new__
 _NDARRAY = np.ndarray
 _F64 = np.dtype(np.float64)
 _set_to, _set_frm, _set_floats = slot_setters(Rotation, "to", "frm", "_c")
+_MAKE_ONE = _x.value_maker(Rotation, ("_c", "to", "frm"))  # one rotation from its floats, in C (None: not built)
 
 
 def _nonzero(v: Any, message: str) -> None:

@@ -202,6 +202,8 @@ class Transform(Lazy):
     @classmethod
     def _trusted(cls, matrix: Any, kind: TransformKind, to: str | None = None, frm: str | None = None) -> Transform:
         """From trusted matrices ``(..., 4, 4)`` or, for one float64 transform, a tuple of its 16 floats."""
+        if cls is Transform and type(matrix) is tuple and _MAKE_ONE is not None:
+            return _MAKE_ONE(matrix, kind, to, frm)  # type: ignore[no-any-return]
         obj = _new(cls)
         if type(matrix) is tuple:  # one transform's floats (as Lazy._store does, without the calls)
             _set_floats(obj, matrix)
@@ -690,6 +692,7 @@ class Transform(Lazy):
 
 _new = object.__new__
 _set_kind, _set_to, _set_frm, _set_floats = slot_setters(Transform, "kind", "to", "frm", "_c")
+_MAKE_ONE = _x.value_maker(Transform, ("_c", "kind", "to", "frm"))  # one transform from its floats, in C (None: not built)
 # single values: the kernels as functions of their floats (the extension's, where it is built)
 _COMPOSE = traced(_aff.compose, (16, 16))
 _APPLY_TO = {kernel: traced(kernel, (16, 3)) for kernel in (_aff.apply_point, _aff.apply_vector)}

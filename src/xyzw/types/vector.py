@@ -85,6 +85,10 @@ class _Triple(Lazy):
     @classmethod
     def _trusted(cls: type[T], array: Any, frame: str | None = None) -> T:
         """A value from a trusted array ``(..., 3)`` or, for one float64 value, a tuple of its floats."""
+        if type(array) is tuple:
+            make = _MAKE_ONE.get(cls)
+            if make is not None:
+                return make(array, frame)  # type: ignore[no-any-return]
         obj = _new(cls)
         obj._store(array)
         _set_frame(obj, frame)
@@ -383,6 +387,8 @@ class Homogeneous(Lazy):
     @classmethod
     def _trusted(cls, array: Any) -> Homogeneous:
         """From a trusted array ``(..., 4)`` or, for one float64 value, a tuple of its floats."""
+        if cls is Homogeneous and type(array) is tuple and _MAKE_HOMOGENEOUS is not None:
+            return _MAKE_HOMOGENEOUS(array)  # type: ignore[no-any-return]
         obj = _new(cls)
         obj._store(array)
         return obj
@@ -469,6 +475,10 @@ def single3(x: Any) -> tuple[float, float, float] | None:
         c = x._c
     return cast("tuple[float, float, float] | None", c)
 
+
+# one value from its floats, in C (where the extension is built)
+_MAKE_ONE: dict[type, Any] = {c: m for c in (Vector, Point, Normal) if (m := _x.value_maker(c, ("_c", "frame"))) is not None}
+_MAKE_HOMOGENEOUS = _x.value_maker(Homogeneous, ("_c",))
 
 # single values: the kernels as functions of their floats (the extension's, where it is built)
 _ADD = traced(_vec.add, (3, 3))

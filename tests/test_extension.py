@@ -305,3 +305,25 @@ def test_a_value_maker_makes_the_value_the_python_constructor_makes():
     assert type(p) is xw.Point and p.frame == "world" and p == xw.Point(1.0, 2.0, 3.0, frame="world")
     with pytest.raises(TypeError, match="takes 2 values"):
         vector._MAKE_ONE[xw.Vector]((1.0, 2.0, 3.0))
+
+
+@needs_extension
+def test_values_made_in_c_are_left_to_the_cycle_collector_only_when_they_can_be_in_a_cycle():
+    import gc
+
+    a, b = xw.Vector(1.0, 2.0, 3.0), xw.Vector(0.5, 0.25, 0.125)
+    assert not gc.is_tracked(a + b)  # floats and None: no cycle can pass through it
+    assert not gc.is_tracked(xw.Rotation.from_euler(np.array([0.1, 0.2, 0.3]), "ZYX", frame="intrinsic"))
+    assert not gc.is_tracked(xw.Camera.look_at([0.0, 0.0, 5.0], [0.0, 0.0, 0.0], [0.0, 1.0, 0.0], forward="-z").view)
+
+    class Tag:
+        pass
+
+    from xyzw.types import vector
+
+    tag = Tag()
+    tagged = vector._MAKE_ONE[xw.Vector]((1.0, 2.0, 3.0), tag)
+    assert gc.is_tracked(tagged)  # an object of the user's as its tag: it may refer back to the value
+    tag.value = tagged  # a cycle the collector can still free
+    del tag, tagged
+    assert gc.collect() >= 1

@@ -306,6 +306,13 @@ static int tags_clear(PyObject *obj, PyObject *tags) {
     return 1;
 }
 
+/* A value made here holds floats, strings, None, an enum member and at most a float64 array made later: it
+ * can be part of no reference cycle, so the cycle collector is told not to visit it (as CPython does for a
+ * tuple of floats, once its collector has looked at it). */
+static void untrack(PyObject *obj) {
+    if (PyObject_IS_GC(obj) && PyObject_GC_IsTracked(obj)) PyObject_GC_UnTrack(obj);
+}
+
 /* the floats of one value's `_c` into x; 0 when it holds anything else (a batch: None) */
 static int read_floats(PyObject *descr, PyObject *obj, int width, double *x) {
     PyObject *c = slot_get(descr, obj);
@@ -375,6 +382,7 @@ static PyObject *fast_try(fast_t *f, PyObject *const *args, Py_ssize_t nargs) {
             if (v == NULL) ok = 0;
             else PyTuple_SET_ITEM(floats, j, v);
         }
+        if (ok) untrack(floats);
         ok = ok && slot_set(c->result.c, obj, floats) == 0;
         Py_XDECREF(floats);
         for (Py_ssize_t j = 0; ok && j < PyTuple_GET_SIZE(c->result.tags); j++)
@@ -384,6 +392,7 @@ static PyObject *fast_try(fast_t *f, PyObject *const *args, Py_ssize_t nargs) {
             Py_DECREF(obj);
             return NULL;
         }
+        untrack(obj);
         return obj;
     }
     return NULL;
@@ -606,23 +615,41 @@ static PyObject *finite_floats(PyObject *self, PyObject *const *args, Py_ssize_t
 }
 
 /* ---- value makers: one value of a type from its slots' values, as the type's trusted constructor makes it ----
- * value_maker(type, names) gives a function f(*values) that allocates an exact instance of `type` and sets
- * its slots `names` to `values`, through the type's data descriptors found here, once. */
+ * value_maker(type, names, atoms) gives a function f(*values) that allocates an exact instance of `type` and
+ * sets its slots `names` to `values`, through the type's data descriptors found here, once. The value is
+ * left to the cycle collector unless each of its slots holds an object that can reach no other (a string,
+ * a float, None), a tuple of those, a value the collector already skips, or one of `atoms`. */
+static int atomic(PyObject *v, PyObject *atoms) {
+    if (!PyObject_IS_GC(v) || !PyObject_GC_IsTracked(v)) return 1;
+    if (PyTuple_CheckExact(v)) {
+        for (Py_ssize_t i = 0; i < PyTuple_GET_SIZE(v); i++)
+            if (PyObject_IS_GC(PyTuple_GET_ITEM(v, i))) return 0;
+        return 1;
+    }
+    for (Py_ssize_t i = 0; i < PyTuple_GET_SIZE(atoms); i++)
+        if (PyTuple_GET_ITEM(atoms, i) == v) return 1;
+    return 0;
+}
+
 static PyObject *make_value(PyObject *spec, PyObject *const *args, Py_ssize_t nargs) {
-    const Py_ssize_t n = PyTuple_GET_SIZE(spec) - 1;
+    const Py_ssize_t n = PyTuple_GET_SIZE(spec) - 2;
     if (nargs != n) {
         PyErr_Format(PyExc_TypeError, "a value maker takes %zd values, got %zd", n, nargs);
         return NULL;
     }
     PyTypeObject *type = (PyTypeObject *)PyTuple_GET_ITEM(spec, 0);
+    PyObject *atoms = PyTuple_GET_ITEM(spec, 1);
     PyObject *obj = type->tp_alloc(type, 0);
     if (obj == NULL) return NULL;
+    int all_atomic = 1;
     for (Py_ssize_t i = 0; i < n; i++) {
-        if (slot_set(PyTuple_GET_ITEM(spec, 1 + i), obj, args[i]) < 0) {
+        if (slot_set(PyTuple_GET_ITEM(spec, 2 + i), obj, args[i]) < 0) {
             Py_DECREF(obj);
             return NULL;
         }
+        all_atomic &= atomic(args[i], atoms);
     }
+    if (all_atomic) untrack(obj);
     return obj;
 }
 
@@ -630,12 +657,14 @@ static PyMethodDef MAKE_DEF = {"make_value", (PyCFunction)(void (*)(void))make_v
 
 static PyObject *value_maker(PyObject *self, PyObject *args) {
     (void)self;
-    PyObject *type, *names;
-    if (!PyArg_ParseTuple(args, "O!O!", &PyType_Type, &type, &PyTuple_Type, &names)) return NULL;
-    PyObject *spec = PyTuple_New(1 + PyTuple_GET_SIZE(names));
+    PyObject *type, *names, *atoms;
+    if (!PyArg_ParseTuple(args, "O!O!O!", &PyType_Type, &type, &PyTuple_Type, &names, &PyTuple_Type, &atoms)) return NULL;
+    PyObject *spec = PyTuple_New(2 + PyTuple_GET_SIZE(names));
     if (spec == NULL) return NULL;
     Py_INCREF(type);
     PyTuple_SET_ITEM(spec, 0, type);
+    Py_INCREF(atoms);
+    PyTuple_SET_ITEM(spec, 1, atoms);
     for (Py_ssize_t i = 0; i < PyTuple_GET_SIZE(names); i++) {
         PyObject *name = PyTuple_GET_ITEM(names, i);
         PyObject *d = PyUnicode_Check(name) ? data_descriptor(type, name) : NULL;
@@ -644,7 +673,7 @@ static PyObject *value_maker(PyObject *self, PyObject *args) {
             Py_DECREF(spec);
             return NULL;
         }
-        PyTuple_SET_ITEM(spec, 1 + i, d);
+        PyTuple_SET_ITEM(spec, 2 + i, d);
     }
     PyObject *f = PyCFunction_New(&MAKE_DEF, spec);
     Py_DECREF(spec);
@@ -654,7 +683,7 @@ static PyObject *value_maker(PyObject *self, PyObject *args) {
 static PyMethodDef methods[] = {
     {"fast_method", fast_method, METH_VARARGS, "fast_method(owner, name, doc, fallback, cases): a method of one value run in C"},
     {"finite_floats", (PyCFunction)(void (*)(void))finite_floats, METH_FASTCALL, "finite_floats(x, n): the n floats of one finite value, or None"},
-    {"value_maker", value_maker, METH_VARARGS, "value_maker(type, names): f(*values), one value of `type` with its slots `names` set"},
+    {"value_maker", value_maker, METH_VARARGS, "value_maker(type, names, atoms): f(*values), one value of `type` with its slots `names` set"},
     {"run", (PyCFunction)(void (*)(void))run, METH_FASTCALL, "run(index, out, threads, *inputs): a compiled loop over a flat batch"},
 /*METHODS*/
     {NULL, NULL, 0, NULL},

@@ -162,11 +162,15 @@ def compiled_finite_floats() -> Any:
     return None if _EXT is None else _EXT.finite_floats
 
 
-def value_maker(cls: type, names: tuple[str, ...]) -> Any:
+def value_maker(cls: type, names: tuple[str, ...], atoms: tuple[Any, ...] = ()) -> Any:
     """``f(*values)``: one exact instance of ``cls`` with its slots ``names`` set to ``values``, made in C (one
     call instead of an allocation and a setter call per slot), where the extension is built; else None (the
-    caller makes the value itself). For the types' trusted constructors: nothing is checked."""
-    return None if _EXT is None else _EXT.value_maker(cls, names)
+    caller makes the value itself). For the types' trusted constructors: nothing is checked.
+
+    A value whose slots hold only strings, floats, None, tuples of those, values made so, or members of
+    ``atoms`` (objects that never refer to a value, such as an enum's members) is one that no reference
+    cycle can pass through, and the cycle collector is told not to visit it."""
+    return None if _EXT is None else _EXT.value_maker(cls, names, atoms)
 
 
 OWNER = None  # in a fast method's case: the class the method is defined in

@@ -70,9 +70,11 @@ def normalize(q: Q) -> Q:
 
 
 def _normalize(q: Q, sum_squares: Any) -> Q:
+    # one division and four products rather than four divisions (a division costs what several products
+    # do): each component gains at most one rounding, and the result is unit to a few eps all the same
     _, (w, x, y, z), s = num.prescaled(sum_squares, *q)
-    n = num.sqrt(s)
-    return (w / n, x / n, y / n, z / n)
+    r = 1.0 / num.sqrt(s)
+    return (w * r, x * r, y * r, z * r)
 
 
 def normalize_rotation(q: Q, tol: Any) -> Q:

@@ -692,7 +692,7 @@ class Transform(Lazy):
 
 _new = object.__new__
 _set_kind, _set_to, _set_frm, _set_floats = slot_setters(Transform, "kind", "to", "frm", "_c")
-_MAKE_ONE = _x.value_maker(Transform, ("_c", "kind", "to", "frm"))  # one transform from its floats, in C (None: not built)
+_MAKE_ONE = _x.value_maker(Transform, ("_c", "kind", "to", "frm"), tuple(TransformKind))  # one transform from its floats, in C (None: not built)
 # single values: the kernels as functions of their floats (the extension's, where it is built)
 _COMPOSE = traced(_aff.compose, (16, 16))
 _APPLY_TO = {kernel: traced(kernel, (16, 3)) for kernel in (_aff.apply_point, _aff.apply_vector)}

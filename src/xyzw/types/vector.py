@@ -244,6 +244,9 @@ class Vector(_Triple):
 
     def dot(self, other: Vector) -> Any:
         """a·b, of the broadcast batch shape."""
+        c, d = self._c, getattr(other, "_c", None)
+        if c is not None and d is not None and type(other) is Vector and (self.frame is None or other.frame is None or self.frame == other.frame):
+            return _F64_SCALAR(_DOT.f(*c, *d))  # two single vectors: the kernel on their floats
         _operand(other, Vector, "dot")
         join_frames(self.frame, other.frame, "dot")
         return apply(_vec.dot, self, other, out="scalar")
@@ -485,6 +488,8 @@ _ADD = traced(_vec.add, (3, 3))
 _SUB = traced(_vec.sub, (3, 3))
 _NEG = traced(_vec.neg, (3,))
 _CROSS = traced(_vec.cross, (3, 3))
+_DOT = traced(_vec.dot, (3, 3))
+_F64_SCALAR = np.float64
 _NORMALIZE = traced(_vec.normalize, (3,))
 
 # the common operations on one value in C (the extension's, where it is built), the Python methods otherwise

@@ -99,9 +99,9 @@ def scalar_table(res: dict, out: list[str]) -> None:
             out.append(f"| {op} | {mine:.0f} | {glm_txt} | {ratio_txt} | {best[0]} | {best[1]:.0f} | {faster} |")
 
 
-def targets_table(res: dict, startup: dict | None, out: list[str]) -> None:
-    """The ahead-of-time issue's targets, as measured in this run (and by bench/startup_memory.py)."""
-    batch = [r for r in res["batch"] if "median_s" in r and r.get("check", "").startswith(("ok", "ref"))]
+def batch_met(rows: list[dict]) -> tuple[int, int]:
+    """(ops where xyzw is at or below the fastest peer, ops timed against a peer) of one batch run."""
+    batch = [r for r in rows if "median_s" in r and r.get("check", "").startswith(("ok", "ref"))]
     ops = dict.fromkeys(r["op"] for r in batch)
     met = total = 0
     for op in ops:
@@ -115,6 +115,12 @@ def targets_table(res: dict, startup: dict | None, out: list[str]) -> None:
             mine = unchecked
         total += 1
         met += mine <= min(r["median_s"] for r in peers)
+    return met, total
+
+
+def targets_table(res: dict, startup: dict | None, out: list[str]) -> None:
+    """The ahead-of-time issue's targets, as measured in this run (and by bench/startup_memory.py)."""
+    met, total = batch_met(res["batch"])
     scalar = [r for r in res["scalar"] if "ns" in r and not r["op"].startswith("_")]
     s_ops = dict.fromkeys(r["op"] for r in scalar)
     beats = s_total = 0
@@ -131,7 +137,11 @@ def targets_table(res: dict, startup: dict | None, out: list[str]) -> None:
         if g is not None:
             glm.append((op, rs["xyzw"] / g))
     out += ["", "## Targets", "", "| target | goal | this run |", "|---|---|---|"]
-    out.append(f"| batch ops at or below the fastest peer, extension only (no numba) | 16/16 | {met}/{total} |")
+    runs = f"{met}/{total} (N = {res['batch'][0]['n']:,})" if res["batch"] else f"{met}/{total}"
+    if res.get("batch_second"):
+        met2, total2 = batch_met(res["batch_second"])
+        runs += f"; {met2}/{total2} (N = {res['batch_second'][0]['n']:,})"
+    out.append(f"| batch ops at or below the fastest peer, extension only (no numba) | 16/16 | {runs} |")
     out.append(f"| scalar ops faster than scipy, pyrr, transforms3d, pytransform3d, spatialmath | all | {beats}/{s_total} |")
     if glm:
         worst = max(glm, key=lambda x: x[1])
@@ -159,6 +169,8 @@ def render(res: dict, n: int, startup: dict | None) -> str:
         "",
     ]
     batch_table(res, out)
+    if res.get("batch_second"):  # the same ops at a second N, in the same run
+        batch_table({"batch": res["batch_second"]}, out)
     scalar_table(res, out)
     targets_table(res, startup, out)
     return "\n".join(out) + "\n"
@@ -168,6 +180,7 @@ def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--n", type=int, default=1_000_000)
     ap.add_argument("--repeats", type=int, default=5)
+    ap.add_argument("--second-n", type=int, default=300_000, help="the batch ops again at this N, in the same run (0: not)")
     ap.add_argument("--results", default=None, help="keep the raw results in this file (bench/results.json makes docs/performance.md)")
     ap.add_argument("--render", default=None, help="no run: make the page from this results file")
     ap.add_argument("--startup", default=None, help="bench/startup_memory.py's report (JSON) to add to the targets")
@@ -182,6 +195,10 @@ def main() -> None:
                    "-n", str(a.n), "--repeats", str(a.repeats), "--json", str(js)]  # fmt: skip
             subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
             res = json.loads(js.read_text())
+            if a.second_n:
+                cmd = [*cmd[:4], "--regime", "batch", "-n", str(a.second_n), "--repeats", str(a.repeats), "--json", str(js)]
+                subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
+                res["batch_second"] = json.loads(js.read_text())["batch"]
         res.setdefault("env", {}).update({"machine": platform.processor() or platform.machine(), "python": platform.python_version(), "n": a.n})
         if a.results:
             Path(a.results).write_text(json.dumps(res, indent=1))

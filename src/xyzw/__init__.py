@@ -30,7 +30,7 @@ from xyzw.errors import (
     SingularMatrixError,
     XyzwError,
 )
-from xyzw.interop import conventions, display, expr, frames, testing
+from xyzw.interop import display, frames
 from xyzw.interop.frames import FrameGraph, UnknownFrameError
 from xyzw.types import euler
 from xyzw.types.camera import Camera, Frustum, Projection, Viewport, project, unproject

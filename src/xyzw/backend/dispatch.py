@@ -4,7 +4,7 @@ loops, else blocks of component arrays), array-API namespaces and Dask blocks.""
 from __future__ import annotations
 
 import struct
-import threading
+from _thread import _local as _thread_local  # threading.local itself, without importing threading
 from typing import Any
 
 import numpy as np
@@ -249,7 +249,7 @@ def _refuse_overflow(kernel: Any, res: Any, n_trailing: int) -> None:
         _checks.raise_if_overflowed(_name(kernel), res, n_trailing)
 
 
-_finite = threading.local()
+_finite = _thread_local()
 
 
 def call_finite(kernel: Any, *arrays: Any, **kwargs: Any) -> tuple[Any, bool | None]:

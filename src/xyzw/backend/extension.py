@@ -20,10 +20,9 @@ were edited since: ``pip install -e .`` builds it again). :func:`status` says wh
 
 from __future__ import annotations
 
-import hashlib
 import importlib
 import os
-from pathlib import Path
+import zlib
 from typing import Any
 
 import numpy as np
@@ -48,16 +47,19 @@ def kernel_name(kernel: Any) -> str | None:
 
 
 def source_hash(files: tuple[str, ...]) -> str:
-    """The hash of the kernel sources ``files`` (paths below the package) that the extension was built from."""
-    root = Path(__file__).resolve().parent.parent
-    h = hashlib.sha256()
+    """The checksum of the kernel sources ``files`` (paths below the package) that the extension was built
+    from: CRC-32 of each path and its bytes, chained (it tells an edited source from the one built; it is not
+    a defence against anyone, and costs no import of hashlib at start-up)."""
+    root = os.path.dirname(os.path.dirname(os.path.realpath(__file__)))
+    crc = 0
     for rel in files:
-        h.update(rel.encode())
+        crc = zlib.crc32(rel.encode(), crc)
         try:
-            h.update((root / rel).read_bytes())
+            with open(os.path.join(root, *rel.split("/")), "rb") as f:
+                crc = zlib.crc32(f.read(), crc)
         except OSError:
-            h.update(b"missing")
-    return h.hexdigest()
+            crc = zlib.crc32(b"missing", crc)
+    return f"crc32:{crc:08x}:{len(files)}"
 
 
 _YES, _NO = ("1", "true", "yes", "on"), ("", "0", "false", "no", "off")

@@ -14,7 +14,6 @@ from __future__ import annotations
 
 import math
 import os
-import threading
 from typing import Any
 
 import numpy as np
@@ -198,7 +197,11 @@ def span_threads(n: int) -> int:
     """The threads that share a batch of ``n`` in a compiled loop: 1 below :data:`SPAN_MIN` elements or off
     the main thread, else up to every core with at least half of :data:`SPAN_MIN` each (the cores are asked
     for only then: it is a system call)."""
-    if n < SPAN_MIN or threading.current_thread() is not threading.main_thread():
+    if n < SPAN_MIN:
+        return 1
+    import threading  # here, not at start-up: only a batch this large asks
+
+    if threading.current_thread() is not threading.main_thread():
         return 1
     return max(1, min(cores(), n // max(1, SPAN_MIN // 2)))
 

@@ -195,3 +195,11 @@ def test_apply_to_a_large_batch_checks_the_vectors_through_the_result(fused, n_r
         np.testing.assert_array_equal(np.isfinite(r.apply(huge)), np.isfinite(np.einsum("...ij,...j->...i", r.as_matrix(), huge)))
     finally:
         xw.set_fused(True)
+
+
+@pytest.mark.parametrize("other", [xw.Vector(1.0, 2.0, 3.0), 3.0, np.array([1.0, 0.0, 0.0, 0.0])])
+@pytest.mark.parametrize("batch", [(), (2,)])
+def test_slerp_refuses_an_other_that_is_not_a_rotation(other, batch):
+    r = xw.Rotation.from_quat_wxyz(np.broadcast_to([1.0, 0.0, 0.0, 0.0], (*batch, 4)))
+    with pytest.raises(TypeError, match=r"`other` of Rotation.slerp must be a Rotation, got"):
+        r.slerp(other, 0.5)

@@ -696,6 +696,8 @@ class Rotation(Lazy):
         ``t`` broadcasts with the batch; t outside [0, 1] extrapolates along the
         same great circle.
         """
+        if not isinstance(other, Rotation):
+            raise TypeError(f"`other` of Rotation.slerp must be a Rotation, got {type(other).__name__}")
         tt = _t(t)
         c, d = self._c, other._c
         if c is not None and d is not None and type(tt) is float:  # two single rotations: the traced kernel

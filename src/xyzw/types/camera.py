@@ -129,7 +129,7 @@ class Camera(Frozen):
         rows s = f × up/‖…‖, u = s × f, −f. ``forward="+z"``: the course's camera,
         identical to ``from_vrp(eye, target − eye, up)``.
         """
-        if forward == "-z" and cls is Camera:
+        if type(forward) is str and forward == "-z" and cls is Camera:
             fe = finite_floats(eye, 3) or single3(eye)
             ft = finite_floats(target, 3) or single3(target)
             fu = finite_floats(up, 3) or single3(up)

@@ -196,3 +196,10 @@ def test_degenerate_cameras_and_projections_raise():
             P.perspective(1.0, 1, 0.1, 10, forward="-z", depth_range=(-1, 1)),
             xw.Viewport(10, 10),
         )
+
+
+def test_a_forward_that_is_not_one_string_is_refused_by_name():
+    with pytest.raises(ValueError, match="`forward` must be '-z'"):
+        xw.Camera.look_at([0.0, 0.0, 5.0], [0.0, 0.0, 0.0], [0.0, 1.0, 0.0], forward=np.array(["-z", "+z"]))
+    view = xw.Camera.look_at([0.0, 0.0, 5.0], [0.0, 0.0, 0.0], [0.0, 1.0, 0.0], forward=np.str_("-z")).view
+    assert view == xw.Camera.look_at([0.0, 0.0, 5.0], [0.0, 0.0, 0.0], [0.0, 1.0, 0.0], forward="-z").view

@@ -47,7 +47,7 @@ FORWARDS = ("-z", "+z")
 
 
 def _forward_sign(forward: Any) -> float:
-    if forward not in FORWARDS:
+    if not isinstance(forward, str) or forward not in FORWARDS:  # an array's == would not give one bool
         raise ValueError(f"`forward` must be '-z' (OpenGL, right-handed view) or '+z' (DirectX, left-handed), got {forward!r}")
     return -1.0 if forward == "-z" else 1.0
 
@@ -326,7 +326,7 @@ class Projection(Frozen):
             dr = _DEPTH_RANGES.get(depth_range) if type(depth_range) is tuple else None
             top = near * math.tan(fov_y / 2) if 0.0 < fov_y < math.pi and near < math.inf else 0.0
             # one projection from valid floats: straight to the kernel; anything to refuse takes the path below
-            if dr is not None and top > 0.0 and 0.0 < top * aspect < math.inf and 0.0 < far != near and forward in FORWARDS:
+            if dr is not None and top > 0.0 and 0.0 < top * aspect < math.inf and 0.0 < far != near and isinstance(forward, str) and forward in FORWARDS:
                 m = _proj.frustum(-top * aspect, top * aspect, -top, top, near, far, _forward_sign(forward), dr[0], dr[1], far == math.inf)
                 return cls._make(m, forward, dr, near, far, "perspective")
         fov = cls._finite("fov_y", fov_y)

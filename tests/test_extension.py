@@ -164,7 +164,7 @@ def test_a_loop_checks_every_buffer_before_it_reads_one():
     e = next(x for x in ENTRIES if x.kernel.endswith("quat.mul"))
     index = extension._state["loops"][extension.signature(e.kernel, e.widths, {}, ())]
     run = extension._EXT.run
-    q, out = np.ones((10, 4)), np.empty((10, 4))
+    q, out = np.ones((10, 4)), np.zeros((10, 4))  # zeros: out.astype(float32) below must not read garbage
     with pytest.raises(ValueError, match="do not match"):
         run(index, out, 1, q, np.ones((9, 4)))
     with pytest.raises(ValueError, match="do not match"):

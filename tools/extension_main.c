@@ -568,6 +568,7 @@ static PyObject *finite_floats(PyObject *self, PyObject *const *args, Py_ssize_t
     }
     PyObject *x = args[0];
     double v[64];
+    int all_floats = 0; /* a tuple of n floats, returned as it is when they are finite */
     if (strcmp(Py_TYPE(x)->tp_name, "numpy.ndarray") == 0) {
         Py_buffer view;
         if (PyObject_GetBuffer(x, &view, PyBUF_RECORDS_RO) < 0) {
@@ -580,9 +581,11 @@ static PyObject *finite_floats(PyObject *self, PyObject *const *args, Py_ssize_t
         if (!ok) Py_RETURN_NONE;
     } else if ((PyList_CheckExact(x) || PyTuple_CheckExact(x)) && PySequence_Fast_GET_SIZE(x) == n) {
         PyObject **items = PySequence_Fast_ITEMS(x);
+        all_floats = PyTuple_CheckExact(x);
         for (Py_ssize_t i = 0; i < n; i++) {
             if (PyFloat_CheckExact(items[i])) v[i] = PyFloat_AS_DOUBLE(items[i]);
             else if (PyLong_CheckExact(items[i])) { /* [1, 0, 0, 0]: ints as floats, as NumPy converts them */
+                all_floats = 0;
                 v[i] = PyLong_AsDouble(items[i]);
                 if (v[i] == -1.0 && PyErr_Occurred()) { /* an int beyond the float range: the general path names it */
                     PyErr_Clear();
@@ -590,21 +593,14 @@ static PyObject *finite_floats(PyObject *self, PyObject *const *args, Py_ssize_t
                 }
             } else Py_RETURN_NONE;
         }
-        if (PyTuple_CheckExact(x)) { /* a tuple of floats is returned as it is */
-            int all_floats = 1;
-            for (Py_ssize_t i = 0; i < n; i++) all_floats &= PyFloat_CheckExact(items[i]);
-            double s = 0.0;
-            for (Py_ssize_t i = 0; i < n; i++) s += v[i];
-            if (!(s - s == 0.0)) Py_RETURN_NONE;
-            if (all_floats) {
-                Py_INCREF(x);
-                return x;
-            }
-        }
     } else Py_RETURN_NONE;
     double s = 0.0; /* finite unless one is NaN or inf (or the sum overflows: the general path takes those) */
     for (Py_ssize_t i = 0; i < n; i++) s += v[i];
     if (!(s - s == 0.0)) Py_RETURN_NONE;
+    if (all_floats) {
+        Py_INCREF(x);
+        return x;
+    }
     PyObject *res = PyTuple_New(n);
     for (Py_ssize_t i = 0; res != NULL && i < n; i++) {
         PyObject *f = PyFloat_FromDouble(v[i]);

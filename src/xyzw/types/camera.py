@@ -138,7 +138,7 @@ class Camera(Frozen):
                 fd = (ft[0] - fe[0], ft[1] - fe[1], ft[2] - fe[2])
                 if fd != (0.0, 0.0, 0.0) and fu != (0.0, 0.0, 0.0) and _SIN_BETWEEN.f(*fd, *fu) >= 1e-6:
                     view = Transform._trusted(_LOOK_AT_STORED.f(*fe, *ft, *fu), TransformKind.RIGID, "camera", "world")
-                    return _make_camera(view, "-z") if _make_camera is not None else cls._made_from(view, "-z")
+                    return cls._made_from(view, "-z")
         _forward_sign(forward)
         e = _v3(eye, "eye")
         t = _v3(target, "target")
@@ -160,11 +160,14 @@ class Camera(Frozen):
 
     @classmethod
     def _made(cls, m: Any, *, forward: str, kind: TransformKind) -> Camera:
-        m = tuple([v + 0.0 for v in m]) if type(m) is tuple else m + 0.0  # no -0.0 entries (0.0 + -0.0 is 0.0)
-        return cls._made_from(Transform._trusted(m, kind, "camera", "world"), forward)
+        """From view matrices that a kernel computed: stored with no -0.0 entries (0.0 + -0.0 is 0.0)."""
+        return cls._made_from(Transform._trusted(m + 0.0, kind, "camera", "world"), forward)
 
     @classmethod
     def _made_from(cls, view: Transform, forward: str) -> Camera:
+        """From a trusted view (tagged camera <- world), in one C call where the extension is built."""
+        if cls is Camera and _make_camera is not None:
+            return _make_camera(view, forward)  # type: ignore[no-any-return]
         obj = object.__new__(cls)
         _set_view(obj, view)
         _set_forward_axis(obj, forward)

@@ -421,8 +421,7 @@ class Rotation(Lazy):
                 c = angles.tolist()
                 s = c[0] + c[1] + c[2]
                 if s - s == 0.0:  # finite (an inf or NaN, or an overflowing sum, takes the checks below)
-                    r = one.f(*c)
-                    return _MAKE_ONE(r, None, None) if cls is Rotation and _MAKE_ONE is not None else cls._trusted(r)  # type: ignore[no-any-return]
+                    return cls._trusted(one.f(*c))
         if type(seq) is str and len(seq) in (1, 2):
             return _short_euler(cls, angles, seq, frame, degrees)
         if degrees is not False:
@@ -701,8 +700,7 @@ class Rotation(Lazy):
         tt = _t(t)
         c, d = self._c, other._c
         if c is not None and d is not None and type(tt) is float:  # two single rotations: the traced kernel
-            r = _SLERP_ONE.f(*c, *d, tt)
-            return Rotation._trusted(r) if _MAKE_ONE is None else _MAKE_ONE(r, None, None)  # type: ignore[no-any-return]
+            return Rotation._trusted(_SLERP_ONE.f(*c, *d, tt))
         _checks.broadcast_batch(self=self.shape, other=other.shape, t=tuple(np.shape(tt)))
         return Rotation._trusted(apply(_q.slerp, self, other, t=tt))
 

@@ -244,11 +244,11 @@ class Vector(_Triple):
 
     def dot(self, other: Vector) -> Any:
         """a·b, of the broadcast batch shape."""
-        c, d = self._c, getattr(other, "_c", None)
-        if c is not None and d is not None and type(other) is Vector and (self.frame is None or other.frame is None or self.frame == other.frame):
-            return _F64_SCALAR(_DOT.f(*c, *d))  # two single vectors: the kernel on their floats
         _operand(other, Vector, "dot")
         join_frames(self.frame, other.frame, "dot")
+        c, d = self._c, other._c
+        if c is not None and d is not None:
+            return _F64_SCALAR(_DOT.f(*c, *d))  # two single vectors: the kernel on their floats
         return apply(_vec.dot, self, other, out="scalar")
 
     def cross(self, other: Vector) -> Vector:

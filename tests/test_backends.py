@@ -132,6 +132,7 @@ KERNELS = {
     "camera.from_vrp": (camera.from_vrp, [(3,), (3,), (3,)]),
     "camera.look_at_rh": (camera.look_at_rh, [(3,), (3,), (3,)]),
     "camera.look_at_rh_stored": (camera.look_at_rh_stored, [(3,), (3,), (3,)]),
+    "camera.look_at_rh_checked": (camera.look_at_rh_checked, [(3,), (3,), (3,)]),
     "camera.sin_between": (camera.sin_between, [(3,), (3,)]),
     "camera.view_from_axes": (camera.view_from_axes, [(3,), (3,), (3,), (3,)]),
     "affine.apply_normal": (affine.apply_normal, [("aff",), (3,)]),

@@ -38,13 +38,49 @@ def _rigid(angles, t):
 
 @needs_extension
 def test_the_common_methods_are_compiled():
-    for cls, name in [(xw.Transform, "__matmul__"), (xw.Transform, "inverse"), (xw.Rotation, "__matmul__"), (xw.Vector, "__add__"),
-                      (xw.Vector, "__sub__"), (xw.Vector, "__neg__"), (xw.Vector, "cross"), (xw.Vector, "normalized"),
-                      (xw.Point, "__add__"), (xw.Point, "__sub__")]:  # fmt: skip
+    for cls, name in [(xw.Transform, "inverse"), (xw.Vector, "cross"), (xw.Vector, "normalized")]:
         method, python = vars(cls)[name], extension.python_method(cls, name)
         assert type(method).__name__ == "method_descriptor" and python is not method
         assert method.__name__ == name and list(inspect.signature(method).parameters) == list(inspect.signature(python).parameters)
         assert (inspect.getdoc(python) or '') == (method.__doc__ or '')
+
+
+@needs_extension
+def test_the_common_operators_run_in_the_types_slots():
+    for cls, names in [(xw.Transform, ("__matmul__",)), (xw.Rotation, ("__matmul__",)), (xw.Vector, ("__add__", "__sub__", "__neg__")),
+                       (xw.Point, ("__add__", "__sub__")), (xw.Normal, ("__add__", "__sub__"))]:  # fmt: skip
+        assert set(names) <= set(extension.fast_operators(cls))
+        for name in names:  # the Python method stays in the class, for every operand the C cases do not take
+            assert extension.python_method(cls, name) is vars(cls)[name] and inspect.isfunction(vars(cls)[name])
+    assert extension.fast_operators(xw.Euler) == ()
+
+
+@needs_extension
+def test_values_hold_their_floats_in_the_extensions_storage():
+    from xyzw import _ext
+
+    v = xw.Vector(1.0, 2.0, 3.0) + xw.Vector(1.0, 1.0, 1.0)
+    assert isinstance(v, _ext.Storage) and v._c == (2.0, 3.0, 4.0) and v._c is v._c  # made once, kept
+    assert pickle.loads(pickle.dumps(v)) == v
+    batch = xw.Vector(np.ones((2, 3)))
+    assert batch._c is None and (batch + batch).shape == (2,)
+
+
+def test_operators_meet_as_cpython_defines_them():
+    """A Vector and a Normal (its subclass) meet in one slot: the Normal's own reflected method is asked
+    first only where it overrides the Vector's, as for any Python class; the messages are the Python methods'."""
+    v, n, p = xw.Vector(1.0, 0, 0), xw.Normal(0, 0, 1.0), xw.Point(1.0, 2, 3)
+    for a, b in [(v, n), (n, v), (n, p), (p, n)]:
+        with pytest.raises(TypeError, match="unsupported operand"):
+            a + b
+    with pytest.raises(TypeError, match="Vector - Point has no meaning"):
+        v - p
+    assert type(n + n) is xw.Normal and type(v + p) is xw.Point and type(p + v) is xw.Point and type(p - p) is xw.Vector
+    with pytest.raises(TypeError, match="unsupported operand"):
+        xw.Rotation.identity() + xw.Rotation.identity()
+    with pytest.raises(TypeError):
+        np.ones(3) + v
+    assert type(xw.Rotation.identity() @ xw.Transform.identity()) is xw.Transform  # Transform.__rmatmul__
 
 
 @needs_extension
@@ -109,3 +145,82 @@ def test_the_results_are_ordinary_values():
     assert (U.inverse() @ U).allclose(xw.Transform.identity()) if hasattr(U, "allclose") else True
     v = xw.Vector(3.0, 4.0, 0.0).normalized()
     assert v.array.tolist() == [0.6, 0.8, 0.0] and v.frame is None
+
+
+@needs_extension
+@given(triples, st.sampled_from(["ZYX", "XYZ", "ZXZ", "YXY"]), st.sampled_from(["intrinsic", "extrinsic"]))
+def test_one_triple_from_euler_in_c_gives_the_python_paths_bits(angles, seq, frame):
+    from xyzw.types import rotation
+
+    e = np.array(angles)
+    python = xw.Rotation._trusted(rotation.one_triple(rotation.parse_seq(seq)[1], frame).f(*angles))
+    xw.Rotation.from_euler(e, seq, frame=frame)  # the first call of a convention finds its maker
+    for given_as in (e, list(angles), tuple(angles)):
+        _same(xw.Rotation.from_euler(given_as, seq, frame=frame), python)
+
+
+@needs_extension
+@given(triples, triples, st.floats(-2.0, 3.0))
+def test_slerp_of_two_in_c_gives_the_python_paths_bits(a1, a2, t):
+    from xyzw.types import rotation
+
+    R = xw.Rotation.from_euler(np.array(a1), "ZYX", frame="intrinsic")
+    Q = xw.Rotation.from_euler(np.array(a2), "ZYX", frame="intrinsic")
+    _same(R.slerp(Q, t), xw.Rotation._trusted(rotation._SLERP_ONE.f(*R._c, *Q._c, t)))
+
+
+@needs_extension
+@given(triples, triples, triples)
+def test_one_look_at_in_c_gives_the_python_paths_bits(eye, target, up):
+    from xyzw.types import camera
+
+    fd = tuple(t - e for t, e in zip(target, eye, strict=True))
+    if fd == (0.0, 0.0, 0.0) or up == (0.0, 0.0, 0.0) or not camera._SIN_BETWEEN.f(*fd, *up) >= 1e-6:
+        with pytest.raises(xw.DegenerateInputError):
+            xw.Camera.look_at(list(eye), list(target), list(up), forward="-z")
+        return
+    python = xw.Transform._trusted(camera._LOOK_AT_STORED.f(*eye, *target, *up), xw.TransformKind.RIGID, "camera", "world")
+    got = xw.Camera.look_at(list(eye), xw.Point(*target), np.array(up), forward="-z")
+    _same(got.view, python)
+    assert got.view.frm == "world" and got.view.to == "camera" and got.forward_axis == "-z"
+
+
+@needs_extension
+def test_a_kernel_maker_hands_back_what_it_does_not_take():
+    from xyzw.types import camera, rotation
+
+    make = camera._LOOK_AT_MAKE
+    assert make([0.0, 0, 5], [0.0, 0, 0], [0.0, 1, 0]) is not None
+    for eye, target, up in [([0.0, 0, 5], [0.0, 0, 5], [0.0, 1, 0]),  # eye = target
+                            ([0.0, 0, 5], [0.0, 0, 0], [0.0, 0, 0]),  # up = 0
+                            ([0.0, 0, 5], [0.0, 0, 0], [0.0, 0, 1]),  # up along the view
+                            ([np.inf, 0, 5], [0.0, 0, 0], [0.0, 1, 0]), ([0.0, 0, 5], [0.0, 0, 0], [0.0, 1]),
+                            (xw.Rotation.identity(), [0.0, 0, 0], [0.0, 1, 0]), (np.zeros(3, np.float32), [0.0, 0, 1], [0.0, 1, 0]),
+                            ([1e308, 0, 0], [-1e308, 0, 0], [0.0, 1, 0])]:  # fmt: skip
+        assert make(eye, target, up) is None
+    with pytest.raises(xw.NonFiniteError):
+        xw.Rotation.from_euler(np.array([np.nan, 0.0, 0.0]), "ZYX", frame="intrinsic")
+    assert rotation._SLERP_MAKE(xw.Rotation.identity(), xw.Vector(1.0, 0, 0), 0.5) is None  # only Rotations
+
+
+@needs_extension
+def test_subclasses_of_value_types_are_ordinary_python_classes():
+    import gc
+    import weakref
+
+    class Tagged(xw.Vector):
+        __slots__ = ("__dict__", "__weakref__")
+
+    class Deeper(Tagged):
+        __slots__ = ("note",)
+
+    for cls in (Tagged, Deeper):
+        t = cls(1.0, 2.0, 3.0)
+        object.__setattr__(t, "label", ["x"])
+        r = weakref.ref(t)
+        assert type(t + t) is xw.Vector and (t + t)._c == (2.0, 4.0, 6.0)  # a subclass: the Python method
+        del t
+        gc.collect()
+        assert r() is None
+    a = [xw.Vector(float(i), 0, 0) + xw.Vector(0, 1.0, 0) for i in range(1000)]
+    assert sum(v._c[0] for v in a) == sum(range(1000))

@@ -9,6 +9,7 @@
 #include <stdint.h>
 #include <stddef.h>
 #include <string.h>
+#include <structmember.h>
 
 #if defined(_WIN32)
 #include <windows.h>
@@ -244,25 +245,171 @@ static PyObject *run(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
 }
 
 
-/* ---- fast methods: the common operations of one value in C, the Python method for everything else ----
+/* ---- value storage: the base of every value type, where one value's floats live in the object ----
  *
- * A fast method is a method descriptor of a value type. Called on operands of the exact types of one of its
- * cases, single float64 values (their floats in the slot `_c`) with no frame tags and, for transforms, a
- * kind its table knows, it reads the floats, runs the kernel's compute function and makes the result
- * through the type's allocator. Slots are read and written through the types' own data descriptors, found
- * once when the method is made (no offsets, no reference counts by hand, no attribute lookup per call).
- * Anything else, it hands to the Python method, whose numbers, errors and frame checks it shares. */
-#define MAX_CASES 4
+ * xyzw.backend.values.Lazy, the base of the value types, derives from Storage where the extension is built.
+ * Storage holds the slots `_a` (the array, made when asked) and `_c` (one value's floats as a tuple, None for
+ * a batch), and beside them, for one value of exact Python floats, those floats as doubles. Setting `_c`
+ * copies its floats in; a value made here holds only the doubles, and its `_c` tuple is made on first read
+ * (and kept). The fast operations below read and write the doubles; the Python path sees `_c` as always. */
+#define MAX_FLOATS 16
+#define SLOT_AT(obj, off) (*(PyObject **)((char *)(obj) + (off))) /* a slot of a value, at its member's offset */
 
 typedef struct {
-    PyObject *type;  /* the exact type */
-    PyObject *c;     /* the data descriptor of its `_c` */
-    PyObject *tags;  /* the data descriptors of its tag slots (its `_TAGS`), a tuple */
-    PyObject *kind;  /* the data descriptor of its `kind`, or NULL where no kind is read or written */
+    PyObject_HEAD
+    PyObject *a;      /* `_a`: the read-only array, or NULL until asked for */
+    PyObject *c;      /* `_c`: the floats' tuple, None for a batch; NULL while only the doubles are held */
+    int n;            /* how many doubles f holds: one value's floats, 0 when `_c` holds anything else */
+    double f[MAX_FLOATS];
+} storage_t;
+
+static PyTypeObject StorageType;
+
+static int storage_traverse(storage_t *s, visitproc visit, void *arg) {
+    Py_VISIT(s->a);
+    Py_VISIT(s->c);
+    return 0;
+}
+
+static int storage_clear(storage_t *s) {
+    Py_CLEAR(s->a);
+    Py_CLEAR(s->c);
+    return 0;
+}
+
+static void storage_dealloc(storage_t *s) {
+    PyObject_GC_UnTrack(s);
+    storage_clear(s);
+    Py_TYPE(s)->tp_free((PyObject *)s);
+}
+
+/* the tuple of n doubles, left to the cycle collector's care no more than CPython leaves a tuple of floats */
+static PyObject *float_tuple(const double *f, int n) {
+    PyObject *t = PyTuple_New(n);
+    for (int j = 0; t != NULL && j < n; j++) {
+        PyObject *v = PyFloat_FromDouble(f[j]);
+        if (v == NULL) Py_CLEAR(t);
+        else PyTuple_SET_ITEM(t, j, v);
+    }
+    if (t != NULL) PyObject_GC_UnTrack(t);
+    return t;
+}
+
+static PyObject *storage_get_c(storage_t *s, void *closure) {
+    (void)closure;
+    if (s->c == NULL && s->n > 0) s->c = float_tuple(s->f, s->n);
+    if (s->c == NULL) {
+        if (!PyErr_Occurred()) PyErr_SetString(PyExc_AttributeError, "_c");
+        return NULL;
+    }
+    Py_INCREF(s->c);
+    return s->c;
+}
+
+static int storage_set_c(storage_t *s, PyObject *value, void *closure) {
+    (void)closure;
+    Py_XINCREF(value);
+    Py_XSETREF(s->c, value);
+    s->n = 0;
+    if (value != NULL && PyTuple_CheckExact(value) && PyTuple_GET_SIZE(value) <= MAX_FLOATS) {
+        const int n = (int)PyTuple_GET_SIZE(value);
+        for (int j = 0; j < n; j++) {
+            PyObject *v = PyTuple_GET_ITEM(value, j);
+            if (!PyFloat_CheckExact(v)) return 0;
+            s->f[j] = PyFloat_AS_DOUBLE(v);
+        }
+        s->n = n;
+    }
+    return 0;
+}
+
+static PyGetSetDef storage_getset[] = {
+    {"_c", (getter)storage_get_c, (setter)storage_set_c, "one value's floats (row-major), None for a batch", NULL},
+    {NULL, NULL, NULL, NULL, NULL},
+};
+
+static PyMemberDef storage_members[] = {
+    {"_a", T_OBJECT_EX, offsetof(storage_t, a), 0, "the read-only array, made when first asked for"},
+    {NULL, 0, 0, 0, NULL},
+};
+
+static PyTypeObject StorageType = {
+    PyVarObject_HEAD_INIT(NULL, 0)
+    .tp_name = "xyzw._ext.Storage",
+    .tp_basicsize = sizeof(storage_t),
+    .tp_flags = Py_TPFLAGS_DEFAULT | Py_TPFLAGS_BASETYPE | Py_TPFLAGS_HAVE_GC,
+    .tp_doc = "The slots `_a` and `_c` of a value, with one value's floats held as doubles beside them.",
+    .tp_traverse = (traverseproc)storage_traverse,
+    .tp_clear = (inquiry)storage_clear,
+    .tp_dealloc = (destructor)storage_dealloc,
+    .tp_getset = storage_getset,
+    .tp_members = storage_members,
+};
+
+/* A value made here holds doubles, None and an enum member: it can be part of no reference cycle, so the
+ * cycle collector is told not to visit it (as CPython does for a tuple of floats). */
+static void untrack(PyObject *obj) {
+    if (PyObject_IS_GC(obj) && PyObject_GC_IsTracked(obj)) PyObject_GC_UnTrack(obj);
+}
+
+/* a new exact instance of a value type (a heap type deriving from Storage, with no `__dict__`), not yet
+ * tracked by the cycle collector: every slot NULL and no doubles held, as tp_alloc would leave it (the
+ * doubles themselves are not zeroed: n says how many are held) */
+static int plain_value_type(PyTypeObject *t) {
+    return PyType_IsSubtype(t, &StorageType) && t->tp_dictoffset == 0 && t->tp_weaklistoffset == 0 && t->tp_itemsize == 0 &&
+           (t->tp_flags & Py_TPFLAGS_HAVE_GC) && t->tp_basicsize >= (Py_ssize_t)sizeof(storage_t);
+}
+
+/* The deallocator of the value types that fast operations make (set once, when the operation is made): what
+ * CPython's deallocator of a class with `__slots__` does for a class with no `__dict__`, `__weakref__` or
+ * `__del__` (the slots cleared, the object freed, the class released), without its general steps. It also
+ * serves as the base step of a subclass's own deallocator, which has cleared the subclass's slots by then. */
+static void value_dealloc(PyObject *o) {
+    PyTypeObject *t = Py_TYPE(o), *base = t;
+    while (base->tp_dealloc != value_dealloc) base = base->tp_base; /* the value type; t itself for its instances */
+    PyObject_GC_UnTrack(o);
+    for (Py_ssize_t off = (Py_ssize_t)sizeof(storage_t); off + (Py_ssize_t)sizeof(PyObject *) <= base->tp_basicsize; off += (Py_ssize_t)sizeof(PyObject *))
+        Py_CLEAR(SLOT_AT(o, off));
+    storage_clear((storage_t *)o);
+    t->tp_free(o);
+    Py_DECREF(t);
+}
+
+static void adopt_dealloc(PyTypeObject *t) {
+    if ((t->tp_flags & Py_TPFLAGS_HEAPTYPE) && t->tp_finalize == NULL && t->tp_del == NULL && t->tp_free == PyObject_GC_Del)
+        t->tp_dealloc = value_dealloc;
+}
+
+static storage_t *new_value(PyTypeObject *t) {
+    storage_t *r = (storage_t *)_PyObject_GC_New(t);
+    if (r == NULL) return NULL;
+    r->a = r->c = NULL;
+    r->n = 0;
+    memset((char *)r + sizeof(storage_t), 0, (size_t)(t->tp_basicsize - (Py_ssize_t)sizeof(storage_t)));
+    return r;
+}
+
+/* ---- fast operations: the common operations of one value in C, the Python method for everything else ----
+ *
+ * Called on operands of the exact types of one of its cases, single float64 values (their doubles held in
+ * Storage) with no frame tags and, for transforms, a kind its table knows, a fast operation runs the kernel's
+ * compute function and makes the result through the type's allocator. The tag and kind slots are read and
+ * written at the offsets that the types' own member descriptors give, found once when the operation is made,
+ * for exact instances of those types only. Anything else goes to the Python method, whose numbers, errors and
+ * frame checks it shares. A method (`cross`, `inverse`) is a method descriptor; an operator (`+`, `-`, `@`,
+ * unary `-`) is the type's number slot, so that `a + b` calls C with no method lookup. */
+#define MAX_CASES 4
+#define MAX_TAGS 4
+
+typedef struct {
+    PyTypeObject *type;     /* the exact type */
+    Py_ssize_t tags[MAX_TAGS]; /* the offsets of its tag slots (its `_TAGS`) */
+    int n_tags;
+    Py_ssize_t kind;        /* the offset of its `kind`, or -1 where no kind is read or written */
 } tinfo_t;
 
 typedef struct {
-    tinfo_t other;   /* other.type NULL for a method of one operand */
+    tinfo_t other;   /* other.type NULL for an operation of one operand */
     tinfo_t result;
     PyObject *kinds; /* NULL, or (members, table): table[self.kind] or table[self.kind][other.kind], the result's kind or None */
     tinfo_t self;
@@ -270,98 +417,59 @@ typedef struct {
 } fcase_t;
 
 typedef struct {
-    PyObject *owner;    /* the class: only its exact instances take the C path (a subclass has its own rules) */
-    PyObject *fallback; /* the Python method */
-    PyObject *doc;      /* the docstring, with the Python method's signature first (bytes, kept alive here) */
+    PyTypeObject *owner; /* the class: only its exact instances take the C path (a subclass has its own rules) */
+    PyObject *fallback;  /* the Python method (for a method; an operator's Python methods are found on the type) */
+    PyObject *doc;       /* a method's docstring, with the Python method's signature first (bytes, kept alive here) */
     int n_cases;
     fcase_t cases[MAX_CASES];
 } fast_t;
 
-#define MAX_FAST 24
+#define MAX_FAST 32
 static fast_t FAST[MAX_FAST];
 static PyMethodDef FAST_DEFS[MAX_FAST];
 static int n_fast = 0;
 
-static PyObject *S_c, *S_kind, *S_TAGS;
+static PyObject *S_kind, *S_TAGS;
 
-/* a slot's value through its descriptor; NULL, with no error set, when it is not set */
-static PyObject *slot_get(PyObject *descr, PyObject *obj) {
-    PyObject *v = Py_TYPE(descr)->tp_descr_get(descr, obj, (PyObject *)Py_TYPE(obj));
-    if (v == NULL) PyErr_Clear();
-    return v;
-}
-
-static int slot_set(PyObject *descr, PyObject *obj, PyObject *value) {
-    return Py_TYPE(descr)->tp_descr_set(descr, obj, value);
-}
-
-static int tags_clear(PyObject *obj, PyObject *tags) {
-    for (Py_ssize_t i = 0; i < PyTuple_GET_SIZE(tags); i++) {
-        PyObject *v = slot_get(PyTuple_GET_ITEM(tags, i), obj);
-        if (v == NULL) return 0;
-        const int none = v == Py_None;
-        Py_DECREF(v);
-        if (!none) return 0;
-    }
+static int tags_clear(PyObject *obj, const tinfo_t *t) {
+    for (int i = 0; i < t->n_tags; i++)
+        if (SLOT_AT(obj, t->tags[i]) != Py_None) return 0;
     return 1;
 }
 
-/* A value made here holds floats, strings, None, an enum member and at most a float64 array made later: it
- * can be part of no reference cycle, so the cycle collector is told not to visit it (as CPython does for a
- * tuple of floats, once its collector has looked at it). */
-static void untrack(PyObject *obj) {
-    if (PyObject_IS_GC(obj) && PyObject_GC_IsTracked(obj)) PyObject_GC_UnTrack(obj);
-}
-
-/* the floats of one value's `_c` into x; 0 when it holds anything else (a batch: None) */
-static int read_floats(PyObject *descr, PyObject *obj, int width, double *x) {
-    PyObject *c = slot_get(descr, obj);
-    if (c == NULL) return 0;
-    int ok = PyTuple_CheckExact(c) && PyTuple_GET_SIZE(c) == width;
-    for (int j = 0; ok && j < width; j++) {
-        PyObject *v = PyTuple_GET_ITEM(c, j);
-        if (PyFloat_CheckExact(v)) x[j] = PyFloat_AS_DOUBLE(v);
-        else ok = 0;
-    }
-    Py_DECREF(c);
-    return ok;
-}
-
 /* the position of obj's kind among the members (by identity), or -1 */
-static Py_ssize_t kind_at(PyObject *descr, PyObject *obj, PyObject *members) {
-    PyObject *k_obj = slot_get(descr, obj);
-    if (k_obj == NULL) return -1;
-    Py_ssize_t at = -1;
-    for (Py_ssize_t m = 0; m < PyTuple_GET_SIZE(members); m++)
-        if (PyTuple_GET_ITEM(members, m) == k_obj) at = m;
-    Py_DECREF(k_obj);
-    return at;
+static Py_ssize_t kind_at(PyObject *obj, Py_ssize_t off, PyObject *members) {
+    PyObject *k_obj = SLOT_AT(obj, off);
+    for (Py_ssize_t m = 0; k_obj != NULL && m < PyTuple_GET_SIZE(members); m++)
+        if (PyTuple_GET_ITEM(members, m) == k_obj) return m;
+    return -1;
 }
 
 /* the result, or NULL: with an error set, it is raised; without one, the Python method takes the call */
 static PyObject *fast_try(fast_t *f, PyObject *const *args, Py_ssize_t nargs) {
-    if ((PyObject *)Py_TYPE(args[0]) != f->owner) return NULL;
+    if (Py_TYPE(args[0]) != f->owner) return NULL;
     for (int i = 0; i < f->n_cases; i++) {
         const fcase_t *c = &f->cases[i];
         const int two = c->other.type != NULL;
-        if (two ? (nargs != 2 || (PyObject *)Py_TYPE(args[1]) != c->other.type) : nargs != 1) continue;
+        if (two ? (nargs != 2 || Py_TYPE(args[1]) != c->other.type) : nargs != 1) continue;
         const entry_t *e = &ENTRIES[c->entry];
         const compute_t *k = &COMPUTES[c->entry];
-        double x[40], out[24];
-        if (k->n_in > 40 || k->n_out > 24) return NULL;
-        if (!read_floats(c->self.c, args[0], e->widths[0], x)) return NULL;
-        if (two && !read_floats(c->other.c, args[1], e->widths[1], x + e->widths[0])) return NULL;
-        if (!tags_clear(args[0], c->self.tags) || (two && !tags_clear(args[1], c->other.tags))) return NULL;
+        const storage_t *s0 = (const storage_t *)args[0], *s1 = two ? (const storage_t *)args[1] : NULL;
+        if (s0->n != e->widths[0] || (two && s1->n != e->widths[1])) return NULL;
+        if (!tags_clear(args[0], &c->self) || (two && !tags_clear(args[1], &c->other))) return NULL;
+        double x[2 * MAX_FLOATS], out[MAX_FLOATS];
+        memcpy(x, s0->f, sizeof(double) * (size_t)s0->n);
+        if (two) memcpy(x + s0->n, s1->f, sizeof(double) * (size_t)s1->n);
         PyObject *kind = NULL;
         if (c->kinds != NULL) { /* (members, table): the kinds by identity, the result's kind by their positions */
             PyObject *members = PyTuple_GET_ITEM(c->kinds, 0), *row = PyTuple_GET_ITEM(c->kinds, 1);
             for (int side = 0; side < 1 + two; side++) {
-                const Py_ssize_t at = kind_at(side ? c->other.kind : c->self.kind, args[side], members);
+                const Py_ssize_t at = kind_at(args[side], side ? c->other.kind : c->self.kind, members);
                 if (at < 0 || !PyTuple_Check(row) || at >= PyTuple_GET_SIZE(row)) return NULL;
                 row = PyTuple_GET_ITEM(row, at);
             }
             if (row == Py_None) return NULL; /* a kind the table does not decide: the Python method does */
-            kind = row; /* borrowed from the table, which lives as long as the method */
+            kind = row; /* borrowed from the table, which lives as long as the operation */
         }
         if (c->nonzero) {
             int any = 0;
@@ -372,28 +480,19 @@ static PyObject *fast_try(fast_t *f, PyObject *const *args, Py_ssize_t nargs) {
         double spread = 0.0; /* NaN exactly when an output is inf or NaN: the Python method raises the overflow */
         for (int j = 0; j < k->n_out; j++) spread += out[j] - out[j];
         if (spread != 0.0) return NULL;
-        PyTypeObject *rt = (PyTypeObject *)c->result.type;
-        PyObject *obj = rt->tp_alloc(rt, 0);
-        if (obj == NULL) return NULL;
-        PyObject *floats = PyTuple_New(k->n_out);
-        int ok = floats != NULL;
-        for (int j = 0; ok && j < k->n_out; j++) {
-            PyObject *v = PyFloat_FromDouble(out[j]);
-            if (v == NULL) ok = 0;
-            else PyTuple_SET_ITEM(floats, j, v);
+        storage_t *r = new_value(c->result.type);
+        if (r == NULL) return NULL;
+        memcpy(r->f, out, sizeof(double) * (size_t)k->n_out);
+        r->n = k->n_out;
+        for (int j = 0; j < c->result.n_tags; j++) {
+            Py_INCREF(Py_None);
+            Py_XSETREF(SLOT_AT(r, c->result.tags[j]), Py_None);
         }
-        if (ok) untrack(floats);
-        ok = ok && slot_set(c->result.c, obj, floats) == 0;
-        Py_XDECREF(floats);
-        for (Py_ssize_t j = 0; ok && j < PyTuple_GET_SIZE(c->result.tags); j++)
-            ok = slot_set(PyTuple_GET_ITEM(c->result.tags, j), obj, Py_None) == 0;
-        if (ok && kind != NULL) ok = slot_set(c->result.kind, obj, kind) == 0;
-        if (!ok) {
-            Py_DECREF(obj);
-            return NULL;
+        if (kind != NULL) {
+            Py_INCREF(kind);
+            Py_XSETREF(SLOT_AT(r, c->result.kind), kind);
         }
-        untrack(obj);
-        return obj;
+        return (PyObject *)r;
     }
     return NULL;
 }
@@ -423,138 +522,347 @@ static PyObject *fast_entry(fast_t *f, PyObject *self, PyObject *const *args, si
 FAST_ENTRY(0) FAST_ENTRY(1) FAST_ENTRY(2) FAST_ENTRY(3) FAST_ENTRY(4) FAST_ENTRY(5) FAST_ENTRY(6) FAST_ENTRY(7)
 FAST_ENTRY(8) FAST_ENTRY(9) FAST_ENTRY(10) FAST_ENTRY(11) FAST_ENTRY(12) FAST_ENTRY(13) FAST_ENTRY(14) FAST_ENTRY(15)
 FAST_ENTRY(16) FAST_ENTRY(17) FAST_ENTRY(18) FAST_ENTRY(19) FAST_ENTRY(20) FAST_ENTRY(21) FAST_ENTRY(22) FAST_ENTRY(23)
+FAST_ENTRY(24) FAST_ENTRY(25) FAST_ENTRY(26) FAST_ENTRY(27) FAST_ENTRY(28) FAST_ENTRY(29) FAST_ENTRY(30) FAST_ENTRY(31)
+#define FAST_NOARGS(i) \
+    static PyObject *fast_noargs_##i(PyObject *self, PyObject *unused) { \
+        (void)unused; \
+        PyObject *res = fast_try(&FAST[i], &self, 1); \
+        return res != NULL || PyErr_Occurred() ? res : PyObject_CallOneArg(FAST[i].fallback, self); \
+    }
+FAST_NOARGS(0) FAST_NOARGS(1) FAST_NOARGS(2) FAST_NOARGS(3) FAST_NOARGS(4) FAST_NOARGS(5) FAST_NOARGS(6) FAST_NOARGS(7)
+FAST_NOARGS(8) FAST_NOARGS(9) FAST_NOARGS(10) FAST_NOARGS(11) FAST_NOARGS(12) FAST_NOARGS(13) FAST_NOARGS(14) FAST_NOARGS(15)
+FAST_NOARGS(16) FAST_NOARGS(17) FAST_NOARGS(18) FAST_NOARGS(19) FAST_NOARGS(20) FAST_NOARGS(21) FAST_NOARGS(22) FAST_NOARGS(23)
+FAST_NOARGS(24) FAST_NOARGS(25) FAST_NOARGS(26) FAST_NOARGS(27) FAST_NOARGS(28) FAST_NOARGS(29) FAST_NOARGS(30) FAST_NOARGS(31)
+static const PyCFunction FAST_NOARGS_FNS[MAX_FAST] = {fast_noargs_0, fast_noargs_1, fast_noargs_2, fast_noargs_3, fast_noargs_4,
+    fast_noargs_5, fast_noargs_6, fast_noargs_7, fast_noargs_8, fast_noargs_9, fast_noargs_10, fast_noargs_11, fast_noargs_12,
+    fast_noargs_13, fast_noargs_14, fast_noargs_15, fast_noargs_16, fast_noargs_17, fast_noargs_18, fast_noargs_19, fast_noargs_20,
+    fast_noargs_21, fast_noargs_22, fast_noargs_23, fast_noargs_24, fast_noargs_25, fast_noargs_26, fast_noargs_27, fast_noargs_28,
+    fast_noargs_29, fast_noargs_30, fast_noargs_31};
 typedef PyObject *(*fast_fn)(PyObject *, PyObject *const *, Py_ssize_t, PyObject *);
 static const fast_fn FAST_FNS[MAX_FAST] = {fast_0, fast_1, fast_2, fast_3, fast_4, fast_5, fast_6, fast_7, fast_8, fast_9,
-    fast_10, fast_11, fast_12, fast_13, fast_14, fast_15, fast_16, fast_17, fast_18, fast_19, fast_20, fast_21, fast_22, fast_23};
+    fast_10, fast_11, fast_12, fast_13, fast_14, fast_15, fast_16, fast_17, fast_18, fast_19, fast_20, fast_21, fast_22, fast_23,
+    fast_24, fast_25, fast_26, fast_27, fast_28, fast_29, fast_30, fast_31};
 
-/* a type's data descriptor of slot `name` (what `type.name` is for a slot of `__slots__`) */
-static PyObject *data_descriptor(PyObject *type, PyObject *name) {
-    PyObject *d = PyObject_GetAttr(type, name);
-    if (d != NULL && (Py_TYPE(d)->tp_descr_get == NULL || Py_TYPE(d)->tp_descr_set == NULL)) {
-        PyErr_Format(PyExc_TypeError, "a fast method's types keep `%U` in a slot (a data descriptor)", name);
-        Py_CLEAR(d);
-    }
-    return d;
+/* ---- operators: the number slots of the value types that have fast cases ----
+ * An operator's slot runs the fast cases of the left operand's exact type, then does what CPython's slot
+ * for a Python-defined operator does (typeobject.c, SLOT1BINFULL): the left operand's `__op__`, the right
+ * one's `__rop__` (first when its type is a subtype that overrides it), NotImplemented when neither takes it.
+ * Every value type whose slot is this one is seen as a Python-defined operator; any other type's slot is
+ * called by CPython itself. */
+enum { OP_ADD, OP_SUB, OP_MATMUL, OP_NEG, N_OPS };
+static const char *OP_NAMES[N_OPS] = {"__add__", "__sub__", "__matmul__", "__neg__"};
+static const char *OP_RNAMES[N_OPS] = {"__radd__", "__rsub__", "__rmatmul__", NULL};
+static PyObject *S_OP[N_OPS], *S_ROP[N_OPS];
+
+#define MAX_OWNERS 16
+static fast_t *OP_FAST[N_OPS][MAX_OWNERS]; /* per operator, the fast operation of each type whose slot is ours */
+static int n_op_fast[N_OPS];
+
+static fast_t *op_fast(int op, PyTypeObject *t) {
+    for (int i = 0; i < n_op_fast[op]; i++)
+        if (OP_FAST[op][i]->owner == t) return OP_FAST[op][i];
+    return NULL;
 }
 
-/* the descriptors of a type's `_c`, tag slots (named by its `_TAGS`) and, with want_kind, `kind` */
-static int tinfo_make(tinfo_t *t, PyObject *type, int want_kind) {
-    t->type = type;
-    Py_INCREF(type);
-    if ((t->c = data_descriptor(type, S_c)) == NULL) return -1;
-    PyObject *names = PyObject_GetAttr(type, S_TAGS);
-    if (names == NULL) return -1;
-    if (!PyTuple_Check(names)) {
-        Py_DECREF(names);
-        PyErr_SetString(PyExc_TypeError, "a fast method's types name their tag slots in a tuple `_TAGS`");
+/* obj's special method `name` (looked up on its type, as CPython looks up operators) called with arg; a
+ * type without one gives NotImplemented */
+static PyObject *call_special(PyObject *obj, PyObject *name, PyObject *arg) {
+    PyObject *f = _PyType_Lookup(Py_TYPE(obj), name);
+    if (f == NULL) Py_RETURN_NOTIMPLEMENTED;
+    Py_INCREF(f);
+    PyObject *res;
+    PyObject *argv[2] = {obj, arg};
+    descrgetfunc get = Py_TYPE(f)->tp_descr_get;
+    if (PyFunction_Check(f) || get == NULL) {
+        res = get == NULL ? PyObject_Vectorcall(f, argv + 1, arg != NULL, NULL) : PyObject_Vectorcall(f, argv, 1 + (arg != NULL), NULL);
+    } else {
+        PyObject *bound = get(f, obj, (PyObject *)Py_TYPE(obj));
+        res = bound == NULL ? NULL : PyObject_Vectorcall(bound, argv + 1, arg != NULL, NULL);
+        Py_XDECREF(bound);
+    }
+    Py_DECREF(f);
+    return res;
+}
+
+static int is_ours(PyTypeObject *t, int op);
+
+static PyObject *binary(int op, PyObject *v, PyObject *w) {
+    if (is_ours(Py_TYPE(v), op)) {
+        fast_t *f = op_fast(op, Py_TYPE(v));
+        if (f != NULL) {
+            PyObject *argv[2] = {v, w};
+            PyObject *res = fast_try(f, argv, 2);
+            if (res != NULL || PyErr_Occurred()) return res;
+        }
+    }
+    const int same = Py_TYPE(v) == Py_TYPE(w);
+    int do_other = !same && is_ours(Py_TYPE(w), op);
+    if (is_ours(Py_TYPE(v), op)) {
+        if (do_other && PyType_IsSubtype(Py_TYPE(w), Py_TYPE(v))) {
+            /* the subtype's reflected method first, when it overrides its base's */
+            PyObject *mine = _PyType_Lookup(Py_TYPE(v), S_ROP[op]), *theirs = _PyType_Lookup(Py_TYPE(w), S_ROP[op]);
+            if (theirs != NULL && theirs != mine) {
+                PyObject *res = call_special(w, S_ROP[op], v);
+                if (res != Py_NotImplemented) return res;
+                Py_DECREF(res);
+                do_other = 0;
+            }
+        }
+        PyObject *res = call_special(v, S_OP[op], w);
+        if (res != Py_NotImplemented || same) return res;
+        Py_DECREF(res);
+    }
+    if (do_other) return call_special(w, S_ROP[op], v);
+    Py_RETURN_NOTIMPLEMENTED;
+}
+
+static PyObject *slot_add(PyObject *v, PyObject *w) { return binary(OP_ADD, v, w); }
+static PyObject *slot_sub(PyObject *v, PyObject *w) { return binary(OP_SUB, v, w); }
+static PyObject *slot_matmul(PyObject *v, PyObject *w) { return binary(OP_MATMUL, v, w); }
+
+static PyObject *slot_neg(PyObject *v) {
+    fast_t *f = op_fast(OP_NEG, Py_TYPE(v));
+    if (f != NULL) {
+        PyObject *res = fast_try(f, &v, 1);
+        if (res != NULL || PyErr_Occurred()) return res;
+    }
+    return call_special(v, S_OP[OP_NEG], NULL);
+}
+
+static binaryfunc *binary_slot(PyTypeObject *t, int op) {
+    PyNumberMethods *nm = t->tp_as_number;
+    return op == OP_ADD ? &nm->nb_add : op == OP_SUB ? &nm->nb_subtract : &nm->nb_matrix_multiply;
+}
+
+static int is_ours(PyTypeObject *t, int op) {
+    if (t->tp_as_number == NULL) return 0;
+    if (op == OP_NEG) return t->tp_as_number->nb_negative == slot_neg;
+    static const binaryfunc OURS[3] = {slot_add, slot_sub, slot_matmul};
+    return *binary_slot(t, op) == OURS[op];
+}
+
+/* ---- making a fast operation ---- */
+
+/* the offset of a type's slot `name`, from the member descriptor that `type.name` is for a slot of `__slots__` */
+static Py_ssize_t slot_offset(PyTypeObject *type, PyObject *name) {
+    PyObject *d = PyObject_GetAttr((PyObject *)type, name);
+    if (d == NULL) return -1;
+    Py_ssize_t off = -1;
+    if (Py_IS_TYPE(d, &PyMemberDescr_Type)) {
+        PyMemberDef *m = ((PyMemberDescrObject *)d)->d_member;
+        if (m->type == T_OBJECT_EX && !(m->flags & READONLY) && PyType_IsSubtype(type, PyDescr_TYPE(d)) &&
+            m->offset >= (Py_ssize_t)sizeof(storage_t))
+            off = m->offset;
+    }
+    Py_DECREF(d);
+    if (off < 0) PyErr_Format(PyExc_TypeError, "a fast operation's types keep `%U` in a slot of `__slots__`", name);
+    return off;
+}
+
+/* a type's tag slots (named by its `_TAGS`) and, with want_kind, its `kind` */
+static int tinfo_make(tinfo_t *t, PyTypeObject *type, int want_kind) {
+    if (!plain_value_type(type)) {
+        PyErr_Format(PyExc_TypeError, "a fast operation's types derive from xyzw._ext.Storage, with slots and no __dict__; %s does not", type->tp_name);
         return -1;
     }
-    t->tags = PyTuple_New(PyTuple_GET_SIZE(names));
-    for (Py_ssize_t i = 0; t->tags != NULL && i < PyTuple_GET_SIZE(names); i++) {
-        PyObject *d = data_descriptor(type, PyTuple_GET_ITEM(names, i));
-        if (d == NULL) Py_CLEAR(t->tags);
-        else PyTuple_SET_ITEM(t->tags, i, d);
+    t->type = type;
+    t->kind = -1;
+    PyObject *names = PyObject_GetAttr((PyObject *)type, S_TAGS);
+    if (names == NULL) return -1;
+    if (!PyTuple_Check(names) || PyTuple_GET_SIZE(names) > MAX_TAGS) {
+        Py_DECREF(names);
+        PyErr_Format(PyExc_TypeError, "a fast operation's types name at most %d tag slots in a tuple `_TAGS`", MAX_TAGS);
+        return -1;
     }
-    Py_DECREF(names);
-    if (t->tags == NULL) return -1;
-    if (want_kind && (t->kind = data_descriptor(type, S_kind)) == NULL) return -1;
-    return 0;
-}
-
-static void tinfo_clear(tinfo_t *t) {
-    Py_CLEAR(t->type);
-    Py_CLEAR(t->c);
-    Py_CLEAR(t->tags);
-    Py_CLEAR(t->kind);
-}
-
-/* fast_method(owner, name, doc, fallback, cases): the method descriptor of `owner` named `name`; each case is
- * (other type, False for none, None for the owner; compiled entry; result type, None for the owner;
- * (kind members, table) or None; nonzero). Made once per method, when its module is imported. */
-static PyObject *fast_method(PyObject *self, PyObject *args) {
-    (void)self;
-    PyObject *owner, *name, *doc, *fallback, *cases;
-    if (!PyArg_ParseTuple(args, "O!UUOO!", &PyType_Type, &owner, &name, &doc, &fallback, &PyTuple_Type, &cases)) return NULL;
-    const Py_ssize_t n = PyTuple_GET_SIZE(cases);
-    if (n < 1 || n > MAX_CASES) {
-        PyErr_Format(PyExc_ValueError, "a fast method has 1 to %d cases", MAX_CASES);
-        return NULL;
-    }
-    if (n_fast >= MAX_FAST) {
-        PyErr_SetString(PyExc_RuntimeError, "no room for another fast method");
-        return NULL;
-    }
-    fast_t f;
-    memset(&f, 0, sizeof f);
+    t->n_tags = (int)PyTuple_GET_SIZE(names);
     int ok = 1;
-    for (Py_ssize_t i = 0; ok && i < n; i++) {
+    for (int i = 0; ok && i < t->n_tags; i++) ok = (t->tags[i] = slot_offset(type, PyTuple_GET_ITEM(names, i))) >= 0;
+    Py_DECREF(names);
+    if (ok && want_kind) ok = (t->kind = slot_offset(type, S_kind)) >= 0;
+    if (ok) {
+        Py_INCREF(type);
+        adopt_dealloc(type);
+    } else t->type = NULL;
+    return ok ? 0 : -1;
+}
+
+static void fast_clear(fast_t *f) {
+    for (int i = 0; i < MAX_CASES; i++) {
+        fcase_t *c = &f->cases[i];
+        Py_CLEAR(c->self.type);
+        Py_CLEAR(c->other.type);
+        Py_CLEAR(c->result.type);
+        Py_CLEAR(c->kinds);
+    }
+}
+
+/* the cases of a fast operation of `owner`; each is (other type, False for none, None for the owner;
+ * compiled entry; result type, None for the owner; (kind members, table) or None; nonzero) */
+static int fast_make(fast_t *f, PyTypeObject *owner, PyObject *cases) {
+    const Py_ssize_t n = PyTuple_GET_SIZE(cases);
+    if (n > MAX_CASES) {
+        PyErr_Format(PyExc_ValueError, "a fast operation has at most %d cases", MAX_CASES);
+        return -1;
+    }
+    memset(f, 0, sizeof *f);
+    for (Py_ssize_t i = 0; i < n; i++) {
         PyObject *other, *result, *kinds;
         int entry, nonzero;
-        if (!PyArg_ParseTuple(PyTuple_GET_ITEM(cases, i), "OiOOp", &other, &entry, &result, &kinds, &nonzero)) {
-            ok = 0;
-            break;
-        }
-        fcase_t *c = &f.cases[i];
+        fcase_t *c = &f->cases[i];
+        if (!PyArg_ParseTuple(PyTuple_GET_ITEM(cases, i), "OiOOp", &other, &entry, &result, &kinds, &nonzero)) goto fail;
         if (entry < 0 || entry >= N_ENTRIES) {
             PyErr_Format(PyExc_IndexError, "no compiled kernel %d", entry);
-            ok = 0;
-            break;
+            goto fail;
         }
         c->entry = entry;
         c->nonzero = nonzero;
-        PyObject *other_type = other == Py_False ? NULL : other == Py_None ? owner : other;
-        PyObject *result_type = result == Py_None ? owner : result;
-        if ((other_type != NULL) + 1 != ENTRIES[entry].n_in || !PyType_Check(result_type) || (other_type != NULL && !PyType_Check(other_type))) {
-            PyErr_Format(PyExc_TypeError, "fast method case %zd does not fit compiled kernel %d (%s)", i, entry, LOOP_SIGNATURES[entry]);
-            ok = 0;
-            break;
+        PyObject *other_type = other == Py_False ? NULL : other == Py_None ? (PyObject *)owner : other;
+        PyObject *result_type = result == Py_None ? (PyObject *)owner : result;
+        const entry_t *e = &ENTRIES[entry];
+        if ((other_type != NULL) + 1 != e->n_in || !PyType_Check(result_type) || (other_type != NULL && !PyType_Check(other_type)) ||
+            e->widths[0] > MAX_FLOATS || (e->n_in > 1 && e->widths[1] > MAX_FLOATS) || COMPUTES[entry].n_out > MAX_FLOATS) {
+            PyErr_Format(PyExc_TypeError, "fast operation case %zd does not fit compiled kernel %d (%s)", i, entry, LOOP_SIGNATURES[entry]);
+            goto fail;
         }
         if (kinds != Py_None) {
             if (!PyTuple_Check(kinds) || PyTuple_GET_SIZE(kinds) != 2) {
-                PyErr_SetString(PyExc_TypeError, "a fast method's kinds are (members, table)");
-                ok = 0;
-                break;
+                PyErr_SetString(PyExc_TypeError, "a fast operation's kinds are (members, table)");
+                goto fail;
             }
             c->kinds = kinds;
             Py_INCREF(kinds);
         }
         const int with_kind = kinds != Py_None;
-        if (tinfo_make(&c->self, owner, with_kind) < 0 || tinfo_make(&c->result, result_type, with_kind) < 0 ||
-            (other_type != NULL && tinfo_make(&c->other, other_type, with_kind) < 0)) {
-            ok = 0;
-            break;
-        }
+        if (tinfo_make(&c->self, owner, with_kind) < 0 || tinfo_make(&c->result, (PyTypeObject *)result_type, with_kind) < 0 ||
+            (other_type != NULL && tinfo_make(&c->other, (PyTypeObject *)other_type, with_kind) < 0))
+            goto fail;
     }
-    PyObject *name_bytes = ok ? PyUnicode_AsUTF8String(name) : NULL;
+    f->n_cases = (int)n;
+    Py_INCREF(owner);
+    f->owner = owner;
+    return 0;
+fail:
+    fast_clear(f);
+    return -1;
+}
+
+/* fast_method(owner, name, doc, fallback, cases, noargs): the method descriptor of `owner` named `name`, made
+ * once per method, when its module is imported; with noargs, a method that takes no argument but self (as
+ * its Python method), called as CPython calls such methods fastest */
+static PyObject *fast_method(PyObject *self, PyObject *args) {
+    (void)self;
+    PyObject *owner, *name, *doc, *fallback, *cases;
+    int noargs;
+    if (!PyArg_ParseTuple(args, "O!UUOO!p", &PyType_Type, &owner, &name, &doc, &fallback, &PyTuple_Type, &cases, &noargs)) return NULL;
+    if (n_fast >= MAX_FAST) {
+        PyErr_SetString(PyExc_RuntimeError, "no room for another fast method");
+        return NULL;
+    }
+    PyObject *name_bytes = PyUnicode_AsUTF8String(name);
     PyObject *doc_bytes = name_bytes ? PyUnicode_AsUTF8String(doc) : NULL;
-    if (!ok || doc_bytes == NULL) {
-        for (int i = 0; i < MAX_CASES; i++) {
-            fcase_t *c = &f.cases[i];
-            tinfo_clear(&c->self);
-            tinfo_clear(&c->other);
-            tinfo_clear(&c->result);
-            Py_XDECREF(c->kinds);
-        }
+    fast_t f;
+    if (doc_bytes == NULL || fast_make(&f, (PyTypeObject *)owner, cases) < 0) {
         Py_XDECREF(name_bytes);
+        Py_XDECREF(doc_bytes);
         return NULL;
     }
     const int i = n_fast++;
-    f.n_cases = (int)n;
     Py_INCREF(fallback);
     f.fallback = fallback;
-    Py_INCREF(owner);
-    f.owner = owner;
     f.doc = doc_bytes; /* name_bytes lives as long: both are referenced by the method's definition forever */
     FAST[i] = f;
-    FAST_DEFS[i] = (PyMethodDef){PyBytes_AS_STRING(name_bytes), (PyCFunction)(void (*)(void))FAST_FNS[i], METH_FASTCALL | METH_KEYWORDS,
-                                 PyBytes_AS_STRING(doc_bytes)};
+    FAST_DEFS[i] = noargs ? (PyMethodDef){PyBytes_AS_STRING(name_bytes), FAST_NOARGS_FNS[i], METH_NOARGS, PyBytes_AS_STRING(doc_bytes)}
+                          : (PyMethodDef){PyBytes_AS_STRING(name_bytes), (PyCFunction)(void (*)(void))FAST_FNS[i], METH_FASTCALL | METH_KEYWORDS,
+                                          PyBytes_AS_STRING(doc_bytes)};
     return PyDescr_NewMethod((PyTypeObject *)owner, &FAST_DEFS[i]);
+}
+
+/* fast_operator(owner, name, cases): `owner`'s number slot for the operator `name` (`__add__`, `__sub__`,
+ * `__matmul__`, `__neg__`) becomes the one above, with these fast cases (none: the slot alone, for a subtype
+ * whose operands meet its base's in one slot). `owner` is a class whose Python methods define the operator,
+ * which its slot calls for every other operand; made once, when its module is imported. */
+static PyObject *fast_operator(PyObject *self, PyObject *args) {
+    (void)self;
+    PyTypeObject *owner;
+    PyObject *name, *cases;
+    if (!PyArg_ParseTuple(args, "O!UO!", &PyType_Type, &owner, &name, &PyTuple_Type, &cases)) return NULL;
+    int op = -1;
+    for (int i = 0; i < N_OPS; i++)
+        if (PyUnicode_Compare(name, S_OP[i]) == 0) op = i;
+    if (op < 0 || !(owner->tp_flags & Py_TPFLAGS_HEAPTYPE) || owner->tp_as_number == NULL || !PyType_IsSubtype(owner, &StorageType) ||
+        PyDict_GetItemWithError(owner->tp_dict, name) == NULL) {
+        if (!PyErr_Occurred())
+            PyErr_Format(PyExc_TypeError, "fast_operator: %U of %s is not an operator its class defines in Python", name, owner->tp_name);
+        return NULL;
+    }
+    if (n_fast >= MAX_FAST || n_op_fast[op] >= MAX_OWNERS) {
+        PyErr_SetString(PyExc_RuntimeError, "no room for another fast operator");
+        return NULL;
+    }
+    if (op_fast(op, owner) != NULL) {
+        PyErr_Format(PyExc_ValueError, "fast_operator: %U of %s is made already", name, owner->tp_name);
+        return NULL;
+    }
+    fast_t *f = &FAST[n_fast];
+    if (fast_make(f, owner, cases) < 0) return NULL;
+    n_fast++;
+    OP_FAST[op][n_op_fast[op]++] = f;
+    if (op == OP_NEG) owner->tp_as_number->nb_negative = slot_neg;
+    else *binary_slot(owner, op) = op == OP_ADD ? slot_add : op == OP_SUB ? slot_sub : slot_matmul;
+    Py_RETURN_NONE;
+}
+
+/* fast_operators(cls): the names of cls's operators that run through the slots above */
+static PyObject *fast_operators(PyObject *self, PyObject *cls) {
+    (void)self;
+    if (!PyType_Check(cls)) {
+        PyErr_SetString(PyExc_TypeError, "fast_operators(cls)");
+        return NULL;
+    }
+    PyObject *out = PyList_New(0);
+    for (int op = 0; out != NULL && op < N_OPS; op++)
+        if (op_fast(op, (PyTypeObject *)cls) != NULL && is_ours((PyTypeObject *)cls, op) && PyList_Append(out, S_OP[op]) < 0) Py_CLEAR(out);
+    return out;
 }
 
 /* ---- finite_floats(x, n): the n floats of one value, as xyzw.backend.values.finite_floats_python says ----
  * x is an exact float64 NumPy vector of shape (n,) (read through the buffer protocol) or a list or tuple of n
  * Python floats or ints; the result is the tuple of their floats when all are finite and their sum, taken
  * left to right, does not overflow; else None (the general path checks and converts x, or says why not). */
+/* the n floats of x (an exact float64 NumPy vector of shape (n,), or a list or tuple of n Python floats or
+ * ints) into v: 1, or 0 (no error set) when x is anything else; *all_floats says whether x is a tuple of
+ * exact floats (it can stand for itself) */
+static int vector_floats(PyObject *x, Py_ssize_t n, double *v, int *all_floats) {
+    *all_floats = 0;
+    if (strcmp(Py_TYPE(x)->tp_name, "numpy.ndarray") == 0) {
+        Py_buffer view;
+        if (PyObject_GetBuffer(x, &view, PyBUF_RECORDS_RO) < 0) {
+            PyErr_Clear();
+            return 0;
+        }
+        const int ok = view.ndim == 1 && view.shape[0] == n && view.format != NULL && strcmp(view.format, "d") == 0;
+        for (Py_ssize_t i = 0; ok && i < n; i++) memcpy(&v[i], (const char *)view.buf + i * view.strides[0], sizeof(double));
+        PyBuffer_Release(&view);
+        return ok;
+    }
+    if (!(PyList_CheckExact(x) || PyTuple_CheckExact(x)) || PySequence_Fast_GET_SIZE(x) != n) return 0;
+    PyObject **items = PySequence_Fast_ITEMS(x);
+    int floats = PyTuple_CheckExact(x);
+    for (Py_ssize_t i = 0; i < n; i++) {
+        if (PyFloat_CheckExact(items[i])) v[i] = PyFloat_AS_DOUBLE(items[i]);
+        else if (PyLong_CheckExact(items[i])) { /* [1, 0, 0, 0]: ints as floats, as NumPy converts them */
+            floats = 0;
+            v[i] = PyLong_AsDouble(items[i]);
+            if (v[i] == -1.0 && PyErr_Occurred()) { /* an int beyond the float range: the general path names it */
+                PyErr_Clear();
+                return 0;
+            }
+        } else return 0;
+    }
+    *all_floats = floats;
+    return 1;
+}
+
 static PyObject *finite_floats(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
     (void)self;
     if (nargs != 2 || !PyLong_CheckExact(args[1])) {
@@ -568,32 +876,8 @@ static PyObject *finite_floats(PyObject *self, PyObject *const *args, Py_ssize_t
     }
     PyObject *x = args[0];
     double v[64];
-    int all_floats = 0; /* a tuple of n floats, returned as it is when they are finite */
-    if (strcmp(Py_TYPE(x)->tp_name, "numpy.ndarray") == 0) {
-        Py_buffer view;
-        if (PyObject_GetBuffer(x, &view, PyBUF_RECORDS_RO) < 0) {
-            PyErr_Clear();
-            Py_RETURN_NONE;
-        }
-        const int ok = view.ndim == 1 && view.shape[0] == n && view.format != NULL && strcmp(view.format, "d") == 0;
-        for (Py_ssize_t i = 0; ok && i < n; i++) memcpy(&v[i], (const char *)view.buf + i * view.strides[0], sizeof(double));
-        PyBuffer_Release(&view);
-        if (!ok) Py_RETURN_NONE;
-    } else if ((PyList_CheckExact(x) || PyTuple_CheckExact(x)) && PySequence_Fast_GET_SIZE(x) == n) {
-        PyObject **items = PySequence_Fast_ITEMS(x);
-        all_floats = PyTuple_CheckExact(x);
-        for (Py_ssize_t i = 0; i < n; i++) {
-            if (PyFloat_CheckExact(items[i])) v[i] = PyFloat_AS_DOUBLE(items[i]);
-            else if (PyLong_CheckExact(items[i])) { /* [1, 0, 0, 0]: ints as floats, as NumPy converts them */
-                all_floats = 0;
-                v[i] = PyLong_AsDouble(items[i]);
-                if (v[i] == -1.0 && PyErr_Occurred()) { /* an int beyond the float range: the general path names it */
-                    PyErr_Clear();
-                    Py_RETURN_NONE;
-                }
-            } else Py_RETURN_NONE;
-        }
-    } else Py_RETURN_NONE;
+    int all_floats; /* a tuple of n floats, returned as it is when they are finite */
+    if (!vector_floats(x, n, v, &all_floats)) Py_RETURN_NONE;
     double s = 0.0; /* finite unless one is NaN or inf (or the sum overflows: the general path takes those) */
     for (Py_ssize_t i = 0; i < n; i++) s += v[i];
     if (!(s - s == 0.0)) Py_RETURN_NONE;
@@ -601,13 +885,131 @@ static PyObject *finite_floats(PyObject *self, PyObject *const *args, Py_ssize_t
         Py_INCREF(x);
         return x;
     }
-    PyObject *res = PyTuple_New(n);
-    for (Py_ssize_t i = 0; res != NULL && i < n; i++) {
-        PyObject *f = PyFloat_FromDouble(v[i]);
-        if (f == NULL) Py_CLEAR(res);
-        else PyTuple_SET_ITEM(res, i, f);
+    return float_tuple(v, (int)n);
+}
+
+/* ---- kernel makers: one value from a kernel of one value's inputs, in one call ----
+ * kernel_maker(entry, type, names, values, atoms, guarded, takes) gives f(*inputs): each of the entry's
+ * inputs is a value of one of the types `takes` (its floats held in Storage), an exact float64 NumPy vector, or a list or tuple of floats or ints,
+ * and each number a float or an int. When every input is one of those and finite, and every output is finite
+ * (with `guarded`, the kernel's last output is a condition, and it must hold too: it is not stored), f
+ * returns an exact instance of `type` holding the outputs, its slots `names` set to `values` (strings,
+ * None, members of `atoms`). Otherwise it returns None, and the caller takes its general path, which checks
+ * and names what is wrong; the numbers are the kernel's either way. */
+#define MAX_MAKERS 64
+#define MAX_MADE_SLOTS 4
+
+typedef struct {
+    int entry, guarded, n_slots, atomic;
+    PyObject *takes; /* the value types whose instances an input may be (a tuple) */
+    PyTypeObject *type;
+    Py_ssize_t offs[MAX_MADE_SLOTS];
+    PyObject *values[MAX_MADE_SLOTS];
+} maker_t;
+
+static maker_t MAKERS[MAX_MAKERS];
+static int n_makers = 0;
+
+static PyObject *run_maker(PyObject *spec, PyObject *const *args, Py_ssize_t nargs) {
+    const maker_t *m = &MAKERS[PyLong_AsLong(spec)];
+    const entry_t *e = &ENTRIES[m->entry];
+    const compute_t *k = &COMPUTES[m->entry];
+    if (nargs != e->n_in) {
+        PyErr_Format(PyExc_TypeError, "this kernel maker takes %d inputs, got %zd", e->n_in, nargs);
+        return NULL;
     }
-    return res;
+    double x[4 * MAX_FLOATS], out[MAX_FLOATS + 1];
+    int at = 0, floats;
+    for (int j = 0; j < e->n_in; j++) {
+        PyObject *a = args[j];
+        if (j >= e->n_arrays) { /* a number */
+            if (PyFloat_CheckExact(a)) x[at++] = PyFloat_AS_DOUBLE(a);
+            else Py_RETURN_NONE;
+            continue;
+        }
+        const int w = e->widths[j];
+        if (PyObject_TypeCheck(a, &StorageType)) {
+            int taken = 0;
+            for (Py_ssize_t t = 0; !taken && t < PyTuple_GET_SIZE(m->takes); t++) taken = (PyObject *)Py_TYPE(a) == PyTuple_GET_ITEM(m->takes, t);
+            const storage_t *st = (const storage_t *)a;
+            if (!taken) Py_RETURN_NONE;
+            if (st->n != w) Py_RETURN_NONE;
+            memcpy(x + at, st->f, sizeof(double) * (size_t)w);
+        } else if (!vector_floats(a, w, x + at, &floats)) Py_RETURN_NONE;
+        at += w;
+    }
+    double spread = 0.0; /* NaN exactly when an input or an output is inf or NaN */
+    for (int j = 0; j < at; j++) spread += x[j] - x[j];
+    if (spread != 0.0) Py_RETURN_NONE;
+    k->fn(x, out);
+    for (int j = 0; j < k->n_out; j++) spread += out[j] - out[j];
+    const int n = k->n_out - m->guarded;
+    if (spread != 0.0 || (m->guarded && out[n] == 0.0)) Py_RETURN_NONE;
+    storage_t *r = new_value(m->type);
+    if (r == NULL) return NULL;
+    memcpy(r->f, out, sizeof(double) * (size_t)n);
+    r->n = n;
+    for (int j = 0; j < m->n_slots; j++) {
+        Py_INCREF(m->values[j]);
+        Py_XSETREF(SLOT_AT(r, m->offs[j]), m->values[j]);
+    }
+    if (!m->atomic) PyObject_GC_Track(r);
+    return (PyObject *)r;
+}
+
+static PyMethodDef MAKER_DEF = {"kernel_maker", (PyCFunction)(void (*)(void))run_maker, METH_FASTCALL, "one value from a kernel of one value's inputs, or None"};
+
+static PyObject *kernel_maker(PyObject *self, PyObject *args) {
+    (void)self;
+    int entry, guarded;
+    PyTypeObject *type;
+    PyObject *names, *values, *atoms, *takes;
+    if (!PyArg_ParseTuple(args, "iO!O!O!O!pO!", &entry, &PyType_Type, &type, &PyTuple_Type, &names, &PyTuple_Type, &values, &PyTuple_Type, &atoms,
+                          &guarded, &PyTuple_Type, &takes))
+        return NULL;
+    if (entry < 0 || entry >= N_ENTRIES || n_makers >= MAX_MAKERS || PyTuple_GET_SIZE(names) != PyTuple_GET_SIZE(values) ||
+        PyTuple_GET_SIZE(names) > MAX_MADE_SLOTS || !plain_value_type(type)) {
+        PyErr_SetString(PyExc_ValueError, "kernel_maker(entry, type, names, values, atoms, guarded, takes): no such entry, no room, or not a value type");
+        return NULL;
+    }
+    const entry_t *e = &ENTRIES[entry];
+    int width = 0;
+    for (int j = 0; j < e->n_in; j++) width += j < e->n_arrays ? e->widths[j] : 1;
+    if (width > 4 * MAX_FLOATS || COMPUTES[entry].n_out - guarded > MAX_FLOATS || COMPUTES[entry].n_out - guarded < 1) {
+        PyErr_Format(PyExc_ValueError, "kernel_maker: compiled kernel %d (%s) does not fit a value", entry, LOOP_SIGNATURES[entry]);
+        return NULL;
+    }
+    maker_t m;
+    memset(&m, 0, sizeof m);
+    m.entry = entry;
+    m.guarded = guarded;
+    m.atomic = 1;
+    m.n_slots = (int)PyTuple_GET_SIZE(names);
+    for (int j = 0; j < m.n_slots; j++) {
+        PyObject *name = PyTuple_GET_ITEM(names, j), *v = PyTuple_GET_ITEM(values, j);
+        if (!PyUnicode_Check(name) || (m.offs[j] = slot_offset(type, name)) < 0) {
+            if (!PyErr_Occurred()) PyErr_SetString(PyExc_TypeError, "a kernel maker's slots are named by strings");
+            for (int i = 0; i < j; i++) Py_DECREF(m.values[i]);
+            return NULL;
+        }
+        int atom = v == Py_None || PyUnicode_CheckExact(v);
+        for (Py_ssize_t i = 0; !atom && i < PyTuple_GET_SIZE(atoms); i++) atom = PyTuple_GET_ITEM(atoms, i) == v;
+        m.atomic &= atom;
+        Py_INCREF(v);
+        m.values[j] = v;
+    }
+    Py_INCREF(type);
+    adopt_dealloc(type);
+    m.type = type;
+    Py_INCREF(takes);
+    m.takes = takes;
+    const int i = n_makers++;
+    MAKERS[i] = m;
+    PyObject *index = PyLong_FromLong(i);
+    if (index == NULL) return NULL;
+    PyObject *f = PyCFunction_New(&MAKER_DEF, index);
+    Py_DECREF(index);
+    return f;
 }
 
 /* ---- value makers: one value of a type from its slots' values, as the type's trusted constructor makes it ----
@@ -615,6 +1017,20 @@ static PyObject *finite_floats(PyObject *self, PyObject *const *args, Py_ssize_t
  * sets its slots `names` to `values`, through the type's data descriptors found here, once. The value is
  * left to the cycle collector unless each of its slots holds an object that can reach no other (a string,
  * a float, None), a tuple of those, a value the collector already skips, or one of `atoms`. */
+static int slot_set(PyObject *descr, PyObject *obj, PyObject *value) {
+    return Py_TYPE(descr)->tp_descr_set(descr, obj, value);
+}
+
+/* a type's data descriptor of slot `name` (what `type.name` is for a slot: of `__slots__`, or Storage's) */
+static PyObject *data_descriptor(PyObject *type, PyObject *name) {
+    PyObject *d = PyObject_GetAttr(type, name);
+    if (d != NULL && (Py_TYPE(d)->tp_descr_get == NULL || Py_TYPE(d)->tp_descr_set == NULL)) {
+        PyErr_Format(PyExc_TypeError, "a value maker's types keep `%U` in a slot (a data descriptor)", name);
+        Py_CLEAR(d);
+    }
+    return d;
+}
+
 static int atomic(PyObject *v, PyObject *atoms) {
     if (!PyObject_IS_GC(v) || !PyObject_GC_IsTracked(v)) return 1;
     if (PyTuple_CheckExact(v)) {
@@ -678,7 +1094,10 @@ static PyObject *value_maker(PyObject *self, PyObject *args) {
 
 static PyMethodDef methods[] = {
     {"fast_method", fast_method, METH_VARARGS, "fast_method(owner, name, doc, fallback, cases): a method of one value run in C"},
+    {"fast_operator", fast_operator, METH_VARARGS, "fast_operator(owner, name, cases): an operator of one value run in C, in the type's slot"},
+    {"fast_operators", fast_operators, METH_O, "fast_operators(cls): the names of cls's operators run through the extension's slots"},
     {"finite_floats", (PyCFunction)(void (*)(void))finite_floats, METH_FASTCALL, "finite_floats(x, n): the n floats of one finite value, or None"},
+    {"kernel_maker", kernel_maker, METH_VARARGS, "kernel_maker(entry, type, names, values, atoms, guarded, takes): f(*inputs), one value from a kernel"},
     {"value_maker", value_maker, METH_VARARGS, "value_maker(type, names, atoms): f(*values), one value of `type` with its slots `names` set"},
     {"run", (PyCFunction)(void (*)(void))run, METH_FASTCALL, "run(index, out, threads, *inputs): a compiled loop over a flat batch"},
 /*METHODS*/
@@ -688,12 +1107,28 @@ static PyMethodDef methods[] = {
 static struct PyModuleDef definition = {PyModuleDef_HEAD_INIT, "xyzw._ext", "xyzw's kernels, compiled when it was built", -1, methods};
 
 PyMODINIT_FUNC PyInit__ext(void) {
-    S_c = PyUnicode_InternFromString("_c");
     S_kind = PyUnicode_InternFromString("kind");
     S_TAGS = PyUnicode_InternFromString("_TAGS");
-    if (!S_c || !S_kind || !S_TAGS) return NULL;
+    if (!S_kind || !S_TAGS) return NULL;
+    for (int op = 0; op < N_OPS; op++) {
+        if ((S_OP[op] = PyUnicode_InternFromString(OP_NAMES[op])) == NULL) return NULL;
+        if (OP_RNAMES[op] != NULL && (S_ROP[op] = PyUnicode_InternFromString(OP_RNAMES[op])) == NULL) return NULL;
+    }
+    StorageType.tp_new = PyBaseObject_Type.tp_new; /* object.__new__(cls) makes a value, as for any class */
+    if (PyType_Ready(&StorageType) < 0) return NULL;
+    /* what `__slots__` would say, for the code that reads a value's slots by name (pickling) */
+    PyObject *slot_names = Py_BuildValue("(ss)", "_a", "_c");
+    if (slot_names == NULL || PyDict_SetItemString(StorageType.tp_dict, "__slots__", slot_names) < 0) return NULL;
+    Py_DECREF(slot_names);
+    PyType_Modified(&StorageType);
     PyObject *m = PyModule_Create(&definition);
     if (m == NULL) return NULL;
+    Py_INCREF(&StorageType);
+    if (PyModule_AddObject(m, "Storage", (PyObject *)&StorageType) < 0) {
+        Py_DECREF(&StorageType);
+        Py_DECREF(m);
+        return NULL;
+    }
     PyObject *sigs = PyTuple_New(N_ENTRIES), *widths = PyTuple_New(N_ENTRIES), *scalars = PyTuple_New(N_ENTRIES);
     PyObject *files = PyTuple_New(sizeof(SOURCE_FILES) / sizeof(SOURCE_FILES[0]));
     if (!sigs || !widths || !scalars || !files) goto fail;

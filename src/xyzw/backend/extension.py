@@ -164,6 +164,13 @@ def compiled_finite_floats() -> Any:
     return None if _EXT is None else _EXT.finite_floats
 
 
+def storage_base() -> type | None:
+    """The extension's ``Storage`` type (the slots ``_a`` and ``_c``, with one value's floats held as doubles
+    beside them, where the fast operations read them), the base of :class:`xyzw.backend.values.Lazy` where
+    the extension is in use; else None (then ``Lazy`` has the two slots itself)."""
+    return None if _EXT is None else _EXT.Storage  # type: ignore[no-any-return]
+
+
 def value_maker(cls: type, names: tuple[str, ...], atoms: tuple[Any, ...] = ()) -> Any:
     """``f(*values)``: one exact instance of ``cls`` with its slots ``names`` set to ``values``, made in C (one
     call instead of an allocation and a setter call per slot), where the extension is built; else None (the
@@ -175,16 +182,44 @@ def value_maker(cls: type, names: tuple[str, ...], atoms: tuple[Any, ...] = ()) 
     return None if _EXT is None else _EXT.value_maker(cls, names, atoms)
 
 
+def kernel_maker(
+    kernel: Any, widths: tuple[int, ...], cls: type, slots: dict[str, Any], *, static: dict[str, Any] | None = None,
+    dyn: tuple[str, ...] = (), atoms: tuple[Any, ...] = (), guarded: bool = False, takes: tuple[type, ...] = (),
+) -> Any:
+    """``f(*inputs)``: one value of ``cls`` from the compiled kernel of one value, in one C call, where the
+    extension is built; else None (the caller runs its own path).
+
+    Each input (of ``widths`` components, then the numbers ``dyn``) is a value of one of the types ``takes``,
+    an exact float64 NumPy vector, or a list or tuple of floats or ints; each number a float. When all are
+    that and finite, and every output is finite, ``f`` returns an exact instance of ``cls`` holding the
+    outputs, its slots set as ``slots`` says (strings, None, members of ``atoms``); with ``guarded``, the
+    kernel's last output is a condition that must hold too, and is not stored. Otherwise ``f`` returns None,
+    and the caller takes its general path, which checks and names what is wrong."""
+    if _EXT is None:
+        return None
+    index = loop_index(kernel, widths, static or {}, dyn)
+    if index is None:
+        return None
+    return _EXT.kernel_maker(index, cls, tuple(slots), tuple(slots.values()), atoms, guarded, takes)
+
+
 OWNER = None  # in a fast method's case: the class the method is defined in
 ONE_OPERAND = False  # in a fast method's case: a method of ``self`` alone
 
 
+_OPERATORS = ("__add__", "__sub__", "__matmul__", "__neg__")
 _python_methods: dict[tuple[type, str], Any] = {}
 
 
 def python_method(cls: type, name: str) -> Any:
     """The Python method behind ``cls.name`` (the fast method's, or the method itself)."""
     return _python_methods.get((cls, name), vars(cls)[name])
+
+
+def fast_operators(cls: type) -> tuple[str, ...]:
+    """The operators of ``cls`` (``__add__``, ``__sub__``, ``__matmul__``, ``__neg__``) whose number slot runs
+    the extension's fast cases first."""
+    return () if _EXT is None else tuple(_EXT.fast_operators(cls))
 
 
 def _text_signature(name: str, fn: Any) -> str:
@@ -196,19 +231,30 @@ def _text_signature(name: str, fn: Any) -> str:
     return f"{name}({params})\n--\n\n{inspect.getdoc(fn) or ''}"
 
 
+def _takes_self_alone(fn: Any) -> bool:
+    import inspect
+
+    return len(inspect.signature(fn).parameters) == 1
+
+
 def install_fast_methods(cls: type, **methods: tuple[tuple[Any, Any, tuple[int, ...], Any, Any, bool], ...]) -> None:
-    """Each ``name=cases`` makes ``cls.name`` a method descriptor that runs in C for its plainest operands
-    and calls the Python method ``cls.name`` for everything else, where the extension is built.
+    """Each ``name=cases`` makes ``cls.name`` run in C for its plainest operands and call the Python method
+    ``cls.name`` for everything else, where the extension is built.
 
     Each case is ``(other, kernel, widths, result, kinds, nonzero)``: the exact type of the second operand
     (:data:`ONE_OPERAND` for none, :data:`OWNER` for ``cls``), the kernel and the widths of its signature,
     the result's type, and for transforms a dict from ``self.kind`` (or ``(self.kind, other.kind)``) to the
-    result's kind. The C method takes a call when the operands are of exactly those types, single float64
+    result's kind. The C code takes a call when the operands are of exactly those types, single float64
     values with no frame tags (every slot their types name in ``_TAGS`` None), of a kind the dict holds,
     and (with ``nonzero``) ``self`` not all zeros; it runs the kernel's compiled function and makes the
     result, tags None. Every other call goes, unchanged, to the Python method, whose numbers, errors and
-    frame checks are the same. Called by a type's module right after its classes are defined (a case may
-    name a class defined after ``cls``); nothing changes a class after import.
+    frame checks are the same.
+
+    A method becomes a method descriptor of ``cls``. An operator (``__add__``, ``__sub__``, ``__matmul__``,
+    ``__neg__``) keeps its Python method in the class; the class's number slot becomes the extension's,
+    which runs the cases and then calls the Python methods as CPython's own slot would (no cases: the slot
+    alone, for a subclass whose operands meet its base's). Called by a type's module right after its classes
+    are defined (a case may name a class defined after ``cls``); nothing changes a class after import.
     """
     if _EXT is None:
         return
@@ -222,8 +268,12 @@ def install_fast_methods(cls: type, **methods: tuple[tuple[Any, Any, tuple[int, 
             table = None if kinds is None else _kind_table(kinds, other is not ONE_OPERAND)
             spec.append((other, index, result, table, bool(nonzero)))
         else:
+            if name in _OPERATORS:
+                _EXT.fast_operator(cls, name, tuple(spec))
+                continue
             _python_methods[(cls, name)] = fallback
-            setattr(cls, name, _EXT.fast_method(cls, name, _text_signature(name, fallback), fallback, tuple(spec)))
+            noargs = _takes_self_alone(fallback)
+            setattr(cls, name, _EXT.fast_method(cls, name, _text_signature(name, fallback), fallback, tuple(spec), noargs))
 
 
 def _kind_table(kinds: dict[Any, Any], two: bool) -> tuple[tuple[Any, ...], tuple[Any, ...]]:

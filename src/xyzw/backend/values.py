@@ -6,7 +6,7 @@ makes its array only when asked (:class:`Lazy`). Nothing here imports a value ty
 from __future__ import annotations
 
 import struct
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -247,7 +247,19 @@ class NumpyLike:
         return hash((type(self).__name__, self._hash_floats(tuple(c)), self._tag_values()))
 
 
-class Lazy(NumpyLike, Frozen):
+class _Slots:
+    """The slots of a value's data where the extension is not in use (where it is, its ``Storage``)."""
+
+    __slots__ = ("_a", "_c")
+
+
+if TYPE_CHECKING:
+    _Storage = _Slots
+else:
+    _Storage = _extension.storage_base() or _Slots
+
+
+class Lazy(NumpyLike, Frozen, _Storage):
     """A value whose data is an array ``(*shape, *TRAILING)`` or, for one float64 value, a tuple of floats.
 
     A single float64 value keeps its components as Python floats (``_c``) and
@@ -256,7 +268,7 @@ class Lazy(NumpyLike, Frozen):
     (one slot fewer to set per value made).
     """
 
-    __slots__ = ("_a", "_c")
+    __slots__ = ()
     _a: Any
     _c: tuple[float, ...] | None
     TRAILING: tuple[int, ...] = ()

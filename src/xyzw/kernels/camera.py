@@ -5,6 +5,7 @@ from __future__ import annotations
 from typing import Any
 
 from xyzw.kernels import affine as _aff
+from xyzw.kernels import num
 from xyzw.kernels import vec as _vec
 
 V = tuple[Any, Any, Any]
@@ -39,3 +40,10 @@ def look_at_rh_stored(eye: V, target: V, up: V) -> tuple[Any, ...]:
 def sin_between(a: V, b: V) -> Any:
     """sin of the angle between two non-zero directions: ‖â × b̂‖."""
     return _vec.norm(_vec.cross(_vec.normalize(a), _vec.normalize(b)))
+
+
+def look_at_rh_checked(eye: V, target: V, up: V) -> tuple[Any, ...]:
+    """:func:`look_at_rh_stored`, then 1.0 where the view is defined (sin∠(target − eye, up) ≥ 10⁻⁶: eye ≠
+    target, up ≠ 0 and not parallel to the view direction, the checks of ``Camera.look_at``), else 0.0."""
+    ok = num.where(sin_between(_vec.sub(target, eye), up) >= 1e-6, 1.0, 0.0)
+    return (*look_at_rh_stored(eye, target, up), ok)

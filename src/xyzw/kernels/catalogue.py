@@ -122,7 +122,7 @@ def entries() -> list[Entry]:
         _e("kernels.lie.se3_log", 16),
         _e("kernels.lie.se3_adjoint", 16),
         # camera and projection
-        *(_e(f"kernels.camera.{k}", 3, 3, 3) for k in ("from_vrp", "look_at_rh", "look_at_rh_stored")),
+        *(_e(f"kernels.camera.{k}", 3, 3, 3) for k in ("from_vrp", "look_at_rh", "look_at_rh_stored", "look_at_rh_checked")),
         _e("kernels.camera.sin_between", 3, 3),
         _e("kernels.projection.project_point", 16, 3, 2),
         _e("kernels.projection.ndc_to_pixels", 2, 2),

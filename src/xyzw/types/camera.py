@@ -130,6 +130,8 @@ class Camera(Frozen):
         identical to ``from_vrp(eye, target − eye, up)``.
         """
         if type(forward) is str and forward == "-z" and cls is Camera:
+            if _LOOK_AT_MAKE is not None and (view := _LOOK_AT_MAKE(eye, target, up)) is not None:
+                return _make_camera(view, "-z")  # type: ignore[no-any-return]  # one camera, its view in one C call
             fe = finite_floats(eye, 3) or single3(eye)
             ft = finite_floats(target, 3) or single3(target)
             fu = finite_floats(up, 3) or single3(up)
@@ -224,6 +226,10 @@ class Camera(Frozen):
 # one camera: the kernels as functions of the floats of eye, target and up (the extension's, where it is built)
 _SIN_BETWEEN = traced(_cam.sin_between, (3, 3))
 _LOOK_AT_STORED = traced(_cam.look_at_rh_stored, (3, 3, 3))
+_LOOK_AT_MAKE = _x.kernel_maker(
+    _cam.look_at_rh_checked, (3, 3, 3), Transform, {"kind": TransformKind.RIGID, "to": "camera", "frm": "world"},
+    atoms=(TransformKind.RIGID,), guarded=True, takes=(Point, Vector),
+)
 _DEPTH_RANGES = {(-1.0, 1.0): (-1.0, 1.0), (0.0, 1.0): (0.0, 1.0), (1.0, 0.0): (1.0, 0.0)}
 
 

@@ -132,6 +132,7 @@ _TO_QUAT: dict[tuple[tuple[int, int, int], str], Traced] = {}
 
 
 _EULER_ONE: dict[tuple[str, str], Traced] = {}  # (seq, frame) as given, once valid -> one triple's function
+_EULER_MAKE: dict[tuple[str, str], Any] = {}  # (seq, frame) as given, once valid -> one Rotation from a triple, in C
 
 
 def one_triple(axes: tuple[int, int, int], frame: str) -> Traced:
@@ -414,6 +415,11 @@ class Rotation(Lazy):
 
         ``seq`` may also name one or two axes (``"Z"``, ``"XY"``), with angles ``(..., len(seq))`` (one
         axis: a single number too): the rotations about them in the same order and frame."""
+        if type(seq) is str and type(frame) is str and degrees is False and cls is Rotation:
+            # one triple of a convention seen before (as given), in one C call where the extension is built
+            make = _EULER_MAKE.get((seq, frame))
+            if make is not None and (r := make(angles)) is not None:
+                return r  # type: ignore[no-any-return]
         if type(angles) is _NDARRAY and degrees is False and type(seq) is str and type(frame) is str:
             # one float64 triple of a convention seen before (as given): its floats through the kernel
             one = _EULER_ONE.get((seq, frame))
@@ -433,6 +439,9 @@ class Rotation(Lazy):
             one = one_triple(axes, f)
             if type(seq) is str and type(frame) is str:
                 _EULER_ONE[(seq, frame)] = one
+                make = _x.kernel_maker(_q.from_euler_angles, (3,), Rotation, {"to": None, "frm": None}, static=one.sig[2])
+                if make is not None:
+                    _EULER_MAKE[(seq, frame)] = make
             return cls._trusted(one.f(*c))
         try:
             a = _checks.float_array(angles, "angles", (3,))
@@ -697,6 +706,8 @@ class Rotation(Lazy):
         """
         if not isinstance(other, Rotation):
             raise TypeError(f"`other` of Rotation.slerp must be a Rotation, got {type(other).__name__}")
+        if type(t) is float and _SLERP_MAKE is not None and (r := _SLERP_MAKE(self, other, t)) is not None:
+            return r  # type: ignore[no-any-return]  # two single rotations, in one C call
         tt = _t(t)
         c, d = self._c, other._c
         if c is not None and d is not None and type(tt) is float:  # two single rotations: the traced kernel
@@ -917,6 +928,7 @@ _EPS4 = 4 * _checks.eps(np.dtype(np.float64))
 _NORMALIZE_ONE = traced(_q.normalize_rotation, (4,), dyn=("tol",))
 _FROM_ROTVEC_ONE = traced(_q.from_rotvec, (3,))
 _SLERP_ONE = traced(_q.slerp, (4, 4), dyn=("t",))
+_SLERP_MAKE = _x.kernel_maker(_q.slerp, (4, 4), Rotation, {"to": None, "frm": None}, dyn=("t",), takes=(Rotation,))
 _ROTATE_ONE = traced(_q.rotate, (4, 3))
 
 

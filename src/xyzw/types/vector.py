@@ -501,6 +501,7 @@ _x.install_fast_methods(
     cross=((_x.OWNER, _vec.cross, (3, 3), _x.OWNER, None, False),),
     normalized=((_x.ONE_OPERAND, _vec.normalize, (3,), _x.OWNER, None, True),),
 )
+_x.install_fast_methods(Normal, __add__=(), __sub__=())  # a subclass of Vector: the two meet in one slot
 _x.install_fast_methods(
     Point,
     __add__=((Vector, _vec.add, (3, 3), _x.OWNER, None, False),),

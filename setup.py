@@ -45,7 +45,15 @@ class BuildExt(build_ext):
         super().build_extensions()
 
 
+def _numpy_include() -> list[str]:
+    import numpy  # a build requirement (pyproject.toml): the extension reads one value's array through its C API
+
+    return [numpy.get_include()]
+
+
 setup(
-    ext_modules=[Extension("xyzw._ext", sources=SOURCES, optional=os.environ.get("XYZW_REQUIRE_EXTENSION") != "1")],
+    ext_modules=[
+        Extension("xyzw._ext", sources=SOURCES, include_dirs=_numpy_include(), optional=os.environ.get("XYZW_REQUIRE_EXTENSION") != "1")
+    ],
     cmdclass={"build_ext": BuildExt},
 )

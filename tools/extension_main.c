@@ -10,6 +10,8 @@
 #include <stddef.h>
 #include <string.h>
 #include <structmember.h>
+#define NPY_NO_DEPRECATED_API NPY_1_7_API_VERSION
+#include <numpy/arrayobject.h>
 
 #if defined(_WIN32)
 #include <windows.h>
@@ -826,7 +828,7 @@ static PyObject *fast_operators(PyObject *self, PyObject *cls) {
 }
 
 /* ---- finite_floats(x, n): the n floats of one value, as xyzw.backend.values.finite_floats_python says ----
- * x is an exact float64 NumPy vector of shape (n,) (read through the buffer protocol) or a list or tuple of n
+ * x is an exact float64 NumPy vector of shape (n,) (read through NumPy's C API) or a list or tuple of n
  * Python floats or ints; the result is the tuple of their floats when all are finite and their sum, taken
  * left to right, does not overflow; else None (the general path checks and converts x, or says why not). */
 /* the n floats of x (an exact float64 NumPy vector of shape (n,), or a list or tuple of n Python floats or
@@ -834,16 +836,13 @@ static PyObject *fast_operators(PyObject *self, PyObject *cls) {
  * exact floats (it can stand for itself) */
 static int vector_floats(PyObject *x, Py_ssize_t n, double *v, int *all_floats) {
     *all_floats = 0;
-    if (strcmp(Py_TYPE(x)->tp_name, "numpy.ndarray") == 0) {
-        Py_buffer view;
-        if (PyObject_GetBuffer(x, &view, PyBUF_RECORDS_RO) < 0) {
-            PyErr_Clear();
-            return 0;
-        }
-        const int ok = view.ndim == 1 && view.shape[0] == n && view.format != NULL && strcmp(view.format, "d") == 0;
-        for (Py_ssize_t i = 0; ok && i < n; i++) memcpy(&v[i], (const char *)view.buf + i * view.strides[0], sizeof(double));
-        PyBuffer_Release(&view);
-        return ok;
+    if (PyArray_CheckExact(x)) { /* read through NumPy's own accessors: no buffer export per call */
+        PyArrayObject *a = (PyArrayObject *)x;
+        if (PyArray_NDIM(a) != 1 || PyArray_DIM(a, 0) != n || PyArray_TYPE(a) != NPY_DOUBLE || !PyArray_ISNOTSWAPPED(a)) return 0;
+        const char *p = PyArray_BYTES(a);
+        const npy_intp stride = PyArray_STRIDE(a, 0);
+        for (Py_ssize_t i = 0; i < n; i++) memcpy(&v[i], p + i * stride, sizeof(double));
+        return 1;
     }
     if (!(PyList_CheckExact(x) || PyTuple_CheckExact(x)) || PySequence_Fast_GET_SIZE(x) != n) return 0;
     PyObject **items = PySequence_Fast_ITEMS(x);
@@ -1114,6 +1113,7 @@ PyMODINIT_FUNC PyInit__ext(void) {
         if ((S_OP[op] = PyUnicode_InternFromString(OP_NAMES[op])) == NULL) return NULL;
         if (OP_RNAMES[op] != NULL && (S_ROP[op] = PyUnicode_InternFromString(OP_RNAMES[op])) == NULL) return NULL;
     }
+    import_array(); /* NumPy's C API (NumPy is imported by then: xyzw.backend.extension imports it first) */
     StorageType.tp_new = PyBaseObject_Type.tp_new; /* object.__new__(cls) makes a value, as for any class */
     if (PyType_Ready(&StorageType) < 0) return NULL;
     /* what `__slots__` would say, for the code that reads a value's slots by name (pickling) */

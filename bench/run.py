@@ -9,7 +9,8 @@ regimes, then reports per operation: xyzw's time, the fastest peer (numba
 reference loops excluded), their ratio, and each one's multiple of the
 memory-bandwidth floor (bytes read once + written once over the copy
 bandwidth measured in the same run); for the scalar regime, ns per call and
-the ratio to each peer.
+the ratio to each peer; and ``listed_ops.py``'s single-value operations (the
+ahead-of-time issue's list, ``T @ p`` and ``T @ v`` among them) against PyGLM.
 """
 
 from __future__ import annotations
@@ -99,6 +100,14 @@ def scalar_table(res: dict, out: list[str]) -> None:
             out.append(f"| {op} | {mine:.0f} | {glm_txt} | {ratio_txt} | {best[0]} | {best[1]:.0f} | {faster} |")
 
 
+def listed_table(res: dict, out: list[str]) -> None:
+    """The single-value operations the ahead-of-time issue lists, against PyGLM (bench/listed_ops.py)."""
+    out += ["", "## The listed single-value operations against PyGLM, ns per call (`bench/listed_ops.py`)", "",
+            "| op | xyzw ns | PyGLM ns | xyzw / PyGLM |", "|---|---:|---:|---:|"]  # fmt: skip
+    for r in res["listed"]:
+        out.append(f"| {r['op']} | {r['xyzw_ns']:.0f} | {r['pyglm_ns']:.0f} | {r['ratio']:.2f} |")
+
+
 def batch_met(rows: list[dict]) -> tuple[int, int]:
     """(ops where xyzw is at or below the fastest peer, ops timed against a peer) of one batch run."""
     batch = [r for r in rows if "median_s" in r and r.get("check", "").startswith(("ok", "ref"))]
@@ -143,9 +152,17 @@ def targets_table(res: dict, startup: dict | None, out: list[str]) -> None:
         runs += f"; {met2}/{total2} (N = {res['batch_second'][0]['n']:,})"
     out.append(f"| batch ops at or below the fastest peer, extension only (no numba) | 16/16 | {runs} |")
     out.append(f"| scalar ops faster than scipy, pyrr, transforms3d, pytransform3d, spatialmath | all | {beats}/{s_total} |")
+    if res.get("listed"):
+        listed = [r for r in res["listed"] if not r["op"].startswith("look_at")]
+        worst = max(listed, key=lambda r: r["ratio"])
+        met_listed = sum(r["ratio"] <= 2.0 for r in listed)
+        out.append(f"| the listed single-value ops vs PyGLM | ≤ 2× each | {met_listed}/{len(listed)} (worst {worst['op']}, {worst['ratio']:.2f}×) |")
+        for r in res["listed"]:
+            if r["op"].startswith("look_at"):
+                out.append(f"| `look_at` of one camera vs PyGLM | ≤ 5× | {r['ratio']:.2f}× |")
     if glm:
         worst = max(glm, key=lambda x: x[1])
-        out.append(f"| scalar ops vs PyGLM | ≤ 2× | {min(x[1] for x in glm):.1f}× to {worst[1]:.1f}× ({worst[0]}) |")
+        out.append(f"| every scalar op of the peers bench vs PyGLM (not a target) | – | {min(x[1] for x in glm):.1f}× to {worst[1]:.1f}× ({worst[0]}) |")
     if startup:
         out.append(f"| `import xyzw` (from bytecode, as installed) | ≤ 100 ms | {startup['import_ms']} ms (NumPy {startup['import_numpy_ms']} ms of it) |")
         out.append(f"| first call of each op in a new process, empty HOME, over its second call | ≤ 5 ms | at most {startup['first_call_extra_ms_max']} ms |")
@@ -172,6 +189,8 @@ def render(res: dict, n: int, startup: dict | None) -> str:
     if res.get("batch_second"):  # the same ops at a second N, in the same run
         batch_table({"batch": res["batch_second"]}, out)
     scalar_table(res, out)
+    if res.get("listed"):
+        listed_table(res, out)
     targets_table(res, startup, out)
     return "\n".join(out) + "\n"
 
@@ -199,6 +218,8 @@ def main() -> None:
                 cmd = [*cmd[:4], "--regime", "batch", "-n", str(a.second_n), "--repeats", str(a.repeats), "--json", str(js)]
                 subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
                 res["batch_second"] = json.loads(js.read_text())["batch"]
+            subprocess.run([sys.executable, str(HERE / "listed_ops.py"), "--json", str(js)], check=True, stdout=subprocess.DEVNULL)
+            res["listed"] = json.loads(js.read_text())
         res.setdefault("env", {}).update({"machine": platform.processor() or platform.machine(), "python": platform.python_version(), "n": a.n})
         if a.results:
             Path(a.results).write_text(json.dumps(res, indent=1))

@@ -224,3 +224,26 @@ def test_subclasses_of_value_types_are_ordinary_python_classes():
         assert r() is None
     a = [xw.Vector(float(i), 0, 0) + xw.Vector(0, 1.0, 0) for i in range(1000)]
     assert sum(v._c[0] for v in a) == sum(range(1000))
+
+
+@needs_extension
+def test_from_euler_of_one_triple_is_a_classmethod_in_c_with_the_python_signature():
+    method = vars(xw.Rotation)["from_euler"]
+    python = extension.python_method(xw.Rotation, "from_euler")
+    assert type(method).__name__ == "classmethod_descriptor" and inspect.isfunction(python)
+    assert str(inspect.signature(xw.Rotation.from_euler)) == "(angles, seq, *, frame, degrees=False)"
+    assert (inspect.getdoc(python) or "") in (method.__doc__ or "")
+    e = np.array([0.1, 0.2, 0.3])
+
+    class Mine(xw.Rotation):
+        __slots__ = ()
+
+    assert type(Mine.from_euler(e, "ZYX", frame="intrinsic")) is Mine  # a subclass: the Python method
+    for call in (lambda: xw.Rotation.from_euler(e, "ZYX"), lambda: xw.Rotation.from_euler(e, "ZYX", "intrinsic"),
+                 lambda: xw.Rotation.from_euler(e, "ZYX", frame="intrinsic", extra=1)):  # fmt: skip
+        with pytest.raises(TypeError, match="from_euler"):
+            call()
+    with pytest.raises(TypeError, match="`seq` must be a string"):
+        xw.Rotation.from_euler(e, ["Z", "Y", "X"], frame="intrinsic")
+    degrees = xw.Rotation.from_euler(np.degrees(e), "ZYX", frame="intrinsic", degrees=True)
+    assert degrees.allclose(xw.Rotation.from_euler(e, "ZYX", frame="intrinsic"))

@@ -814,6 +814,87 @@ static PyObject *fast_operator(PyObject *self, PyObject *args) {
     Py_RETURN_NONE;
 }
 
+/* ---- keyed constructors: a classmethod whose plain calls find a kernel maker by two strings ----
+ * keyed_constructor(owner, name, doc, fallback, table, keyword) gives a classmethod descriptor of `owner`:
+ * a call owner.name(x, key, <keyword>=first), with exact strings key and first, and no other argument, runs
+ * table[first][key](x) (a kernel maker; the table is a dict of dicts, filled by the Python method as it
+ * meets valid conventions) and returns its value when it makes one. Every other call, a subclass's
+ * included, goes to the Python classmethod `fallback`, unchanged: it checks, names what is wrong, and fills
+ * the table. (Rotation.from_euler(angles, seq, frame=...) of one triple.) */
+#define MAX_KEYED 4
+typedef struct {
+    PyTypeObject *owner;
+    PyObject *fallback; /* the Python function (cls, *args, **kwargs) */
+    PyObject *table;    /* dict: first -> dict: key -> maker */
+    PyObject *keyword;  /* the keyword's name, interned */
+} keyed_t;
+static keyed_t KEYED[MAX_KEYED];
+static PyMethodDef KEYED_DEFS[MAX_KEYED];
+static int n_keyed = 0;
+
+static PyObject *keyed_entry(keyed_t *k, PyObject *cls, PyObject *const *args, Py_ssize_t nargsf, PyObject *kwnames) {
+    const Py_ssize_t nargs = PyVectorcall_NARGS(nargsf);
+    if (cls == (PyObject *)k->owner && nargs == 2 && kwnames != NULL && PyTuple_GET_SIZE(kwnames) == 1 &&
+        PyTuple_GET_ITEM(kwnames, 0) == k->keyword && PyUnicode_CheckExact(args[1]) && PyUnicode_CheckExact(args[2])) {
+        PyObject *row = PyDict_GetItemWithError(k->table, args[2]); /* borrowed */
+        PyObject *make = row != NULL && PyDict_CheckExact(row) ? PyDict_GetItemWithError(row, args[1]) : NULL;
+        if (make != NULL) {
+            Py_INCREF(make);
+            PyObject *res = PyObject_CallOneArg(make, args[0]);
+            Py_DECREF(make);
+            if (res == NULL || res != Py_None) return res;
+            Py_DECREF(res);
+        }
+        if (PyErr_Occurred()) return NULL;
+    }
+    PyObject *argv[8];
+    const Py_ssize_t nkw = kwnames == NULL ? 0 : PyTuple_GET_SIZE(kwnames);
+    if (nargs + nkw + 1 > 8) { /* more arguments than the Python method takes: let it say so */
+        PyObject *bound = PyMethod_New(k->fallback, cls);
+        if (bound == NULL) return NULL;
+        PyObject *res = PyObject_Vectorcall(bound, args, (size_t)nargs, kwnames);
+        Py_DECREF(bound);
+        return res;
+    }
+    argv[0] = cls;
+    for (Py_ssize_t i = 0; i < nargs + nkw; i++) argv[1 + i] = args[i];
+    return PyObject_Vectorcall(k->fallback, argv, (size_t)(nargs + 1), kwnames);
+}
+
+#define KEYED_ENTRY(i) \
+    static PyObject *keyed_##i(PyObject *cls, PyObject *const *args, Py_ssize_t nargs, PyObject *kwnames) { \
+        return keyed_entry(&KEYED[i], cls, args, nargs, kwnames); \
+    }
+KEYED_ENTRY(0) KEYED_ENTRY(1) KEYED_ENTRY(2) KEYED_ENTRY(3)
+static const fast_fn KEYED_FNS[MAX_KEYED] = {keyed_0, keyed_1, keyed_2, keyed_3};
+
+static PyObject *keyed_constructor(PyObject *self, PyObject *args) {
+    (void)self;
+    PyObject *owner, *name, *doc, *fallback, *table, *keyword;
+    if (!PyArg_ParseTuple(args, "O!UUOO!U", &PyType_Type, &owner, &name, &doc, &fallback, &PyDict_Type, &table, &keyword)) return NULL;
+    if (n_keyed >= MAX_KEYED) {
+        PyErr_SetString(PyExc_RuntimeError, "no room for another keyed constructor");
+        return NULL;
+    }
+    PyObject *name_bytes = PyUnicode_AsUTF8String(name);
+    PyObject *doc_bytes = name_bytes ? PyUnicode_AsUTF8String(doc) : NULL;
+    if (doc_bytes == NULL) {
+        Py_XDECREF(name_bytes);
+        return NULL;
+    }
+    Py_INCREF(keyword);
+    PyUnicode_InternInPlace(&keyword);
+    Py_INCREF(owner);
+    Py_INCREF(fallback);
+    Py_INCREF(table);
+    const int i = n_keyed++;
+    KEYED[i] = (keyed_t){(PyTypeObject *)owner, fallback, table, keyword};
+    /* name_bytes and doc_bytes live as long as the definition that points into them: forever */
+    KEYED_DEFS[i] = (PyMethodDef){PyBytes_AS_STRING(name_bytes), (PyCFunction)(void (*)(void))KEYED_FNS[i], METH_FASTCALL | METH_KEYWORDS | METH_CLASS,
+                                  PyBytes_AS_STRING(doc_bytes)};
+    return PyDescr_NewClassMethod((PyTypeObject *)owner, &KEYED_DEFS[i]);
+}
+
 /* fast_operators(cls): the names of cls's operators that run through the slots above */
 static PyObject *fast_operators(PyObject *self, PyObject *cls) {
     (void)self;
@@ -1094,6 +1175,7 @@ static PyObject *value_maker(PyObject *self, PyObject *args) {
 static PyMethodDef methods[] = {
     {"fast_method", fast_method, METH_VARARGS, "fast_method(owner, name, doc, fallback, cases): a method of one value run in C"},
     {"fast_operator", fast_operator, METH_VARARGS, "fast_operator(owner, name, cases): an operator of one value run in C, in the type's slot"},
+    {"keyed_constructor", keyed_constructor, METH_VARARGS, "keyed_constructor(owner, name, doc, fallback, table, keyword): a classmethod that finds a kernel maker by two strings"},
     {"fast_operators", fast_operators, METH_O, "fast_operators(cls): the names of cls's operators run through the extension's slots"},
     {"finite_floats", (PyCFunction)(void (*)(void))finite_floats, METH_FASTCALL, "finite_floats(x, n): the n floats of one finite value, or None"},
     {"kernel_maker", kernel_maker, METH_VARARGS, "kernel_maker(entry, type, names, values, atoms, guarded, takes): f(*inputs), one value from a kernel"},

@@ -231,6 +231,28 @@ def _text_signature(name: str, fn: Any) -> str:
     return f"{name}({params})\n--\n\n{inspect.getdoc(fn) or ''}"
 
 
+def install_keyed_constructor(cls: type, name: str, table: dict[str, dict[str, Any]], keyword: str) -> None:
+    """Make the classmethod ``cls.name`` take its plainest calls in C, where the extension is built: a call
+    ``cls.name(x, key, keyword=first)`` with strings ``key`` and ``first`` and no other argument returns
+    ``table[first][key](x)`` (a :func:`kernel_maker`'s function) when that makes a value. Every other call,
+    and every call of a subclass, goes to the Python classmethod unchanged; it fills ``table`` as it meets
+    valid keys. Called by a type's module right after its classes are defined."""
+    if _EXT is None:
+        return
+    import inspect
+
+    fallback = vars(cls)[name].__func__
+    _python_methods[(cls, name)] = fallback
+    sig = inspect.signature(fallback)
+    bare = sig.replace(
+        parameters=[p.replace(annotation=inspect.Parameter.empty) for p in sig.parameters.values()],
+        return_annotation=inspect.Signature.empty,
+    )
+    text = str(bare).replace("(cls", "($cls", 1)
+    doc = f"{name}{text}\n--\n\n{inspect.getdoc(fallback) or ''}"
+    setattr(cls, name, _EXT.keyed_constructor(cls, name, doc, fallback, table, keyword))
+
+
 def _takes_self_alone(fn: Any) -> bool:
     import inspect
 

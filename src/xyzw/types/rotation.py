@@ -944,6 +944,7 @@ def _t(t: Any) -> Any:
     return a
 
 # the common operations on one value in C (the extension's, where it is built), the Python methods otherwise
+_x.install_keyed_constructor(Rotation, "from_euler", _EULER_MAKE, "frame")  # from_euler(angles, seq, frame=...) of one triple
 _x.install_fast_methods(
     Rotation,
     __matmul__=(

@@ -748,6 +748,17 @@ fail:
     return -1;
 }
 
+/* a method's name and docstring as UTF-8 bytes, which its PyMethodDef points into (kept alive with it) */
+static int name_and_doc(PyObject *name, PyObject *doc, PyObject **name_bytes, PyObject **doc_bytes) {
+    *name_bytes = PyUnicode_AsUTF8String(name);
+    *doc_bytes = *name_bytes ? PyUnicode_AsUTF8String(doc) : NULL;
+    if (*doc_bytes == NULL) {
+        Py_CLEAR(*name_bytes);
+        return -1;
+    }
+    return 0;
+}
+
 /* fast_method(owner, name, doc, fallback, cases, noargs): the method descriptor of `owner` named `name`, made
  * once per method, when its module is imported; with noargs, a method that takes no argument but self (as
  * its Python method), called as CPython calls such methods fastest */
@@ -760,12 +771,12 @@ static PyObject *fast_method(PyObject *self, PyObject *args) {
         PyErr_SetString(PyExc_RuntimeError, "no room for another fast method");
         return NULL;
     }
-    PyObject *name_bytes = PyUnicode_AsUTF8String(name);
-    PyObject *doc_bytes = name_bytes ? PyUnicode_AsUTF8String(doc) : NULL;
+    PyObject *name_bytes, *doc_bytes;
     fast_t f;
-    if (doc_bytes == NULL || fast_make(&f, (PyTypeObject *)owner, cases) < 0) {
-        Py_XDECREF(name_bytes);
-        Py_XDECREF(doc_bytes);
+    if (name_and_doc(name, doc, &name_bytes, &doc_bytes) < 0) return NULL;
+    if (fast_make(&f, (PyTypeObject *)owner, cases) < 0) {
+        Py_DECREF(name_bytes);
+        Py_DECREF(doc_bytes);
         return NULL;
     }
     const int i = n_fast++;
@@ -876,12 +887,8 @@ static PyObject *keyed_constructor(PyObject *self, PyObject *args) {
         PyErr_SetString(PyExc_RuntimeError, "no room for another keyed constructor");
         return NULL;
     }
-    PyObject *name_bytes = PyUnicode_AsUTF8String(name);
-    PyObject *doc_bytes = name_bytes ? PyUnicode_AsUTF8String(doc) : NULL;
-    if (doc_bytes == NULL) {
-        Py_XDECREF(name_bytes);
-        return NULL;
-    }
+    PyObject *name_bytes, *doc_bytes;
+    if (name_and_doc(name, doc, &name_bytes, &doc_bytes) < 0) return NULL;
     Py_INCREF(keyword);
     PyUnicode_InternInPlace(&keyword);
     Py_INCREF(owner);

@@ -265,7 +265,10 @@ class Lazy(NumpyLike, Frozen, _Storage):
     A single float64 value keeps its components as Python floats (``_c``) and
     makes its read-only array (``_a``) only when asked, once: the scalar path
     (:func:`apply`) makes no array per operation. Until then ``_a`` is not set
-    (one slot fewer to set per value made).
+    (one slot fewer to set per value made). Where the extension is in use the
+    two slots are its ``Storage``'s, which also holds one value's floats as C
+    doubles for the compiled single-value operations; a value they make holds
+    only the doubles until ``_c`` is first read (its tuple is then made, once).
     """
 
     __slots__ = ()

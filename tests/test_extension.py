@@ -327,3 +327,30 @@ def test_values_made_in_c_are_left_to_the_cycle_collector_only_when_they_can_be_
     tag.value = tagged  # a cycle the collector can still free
     del tag, tagged
     assert gc.collect() >= 1
+
+
+@needs_extension
+@pytest.mark.parametrize("shape", [(3,), (4,), (3, 3), (4, 4)])
+def test_the_compiled_packed_makes_the_python_ones_array(shape):
+    from xyzw.backend import values
+
+    assert values.packed is not values.packed_python
+    n = int(np.prod(shape))
+    floats = tuple(float(v) for v in np.random.default_rng(n).normal(size=n - 1)) + (-0.0,)  # -0.0 keeps its sign
+    got, want = values.packed(floats, shape), values.packed_python(floats, shape)
+    assert got.shape == want.shape and got.dtype == want.dtype and got.tobytes() == want.tobytes()
+    assert not got.flags.writeable and type(got.base) is bytes and got.flags.c_contiguous
+    with pytest.raises(ValueError, match="WRITEABLE"):
+        got.flags.writeable = True  # over immutable bytes, as the Python one
+    with pytest.raises(TypeError, match="packed"):
+        values.packed(floats, (n + 1,))
+
+
+@needs_extension
+def test_a_value_made_in_c_packs_its_doubles_into_its_array():
+    v = xw.Vector(1.0, 2.0, 3.0) + xw.Vector(0.5, 0.5, -3.0)
+    a = v.array
+    assert a.tolist() == [1.5, 2.5, 0.0] and not a.flags.writeable and v.array is a
+    assert v._c == (1.5, 2.5, 0.0)
+    T = xw.Transform.from_translation([1.0, 2.0, 3.0]) @ xw.Transform.from_rotation_z(0.5)
+    np.testing.assert_allclose((T @ T).matrix, np.asarray(T.matrix) @ np.asarray(T.matrix), rtol=0, atol=1e-14)

@@ -975,6 +975,58 @@ static PyObject *finite_floats(PyObject *self, PyObject *const *args, Py_ssize_t
     return float_tuple(v, (int)n);
 }
 
+/* ---- packed(values, shape): a read-only float64 array over an immutable bytes buffer ----
+ * values is a tuple of Python floats or a value holding its doubles (Storage); shape's sizes multiply to
+ * their count. As xyzw.backend.values.packed_python makes it: the bytes are the array's base, so its
+ * WRITEABLE flag cannot be set again. */
+static PyObject *packed(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
+    (void)self;
+    if (nargs != 2 || !PyTuple_CheckExact(args[1]) || PyTuple_GET_SIZE(args[1]) > 4) {
+        PyErr_SetString(PyExc_TypeError, "packed(values, shape)");
+        return NULL;
+    }
+    npy_intp dims[4], count = 1;
+    const int nd = (int)PyTuple_GET_SIZE(args[1]);
+    for (int i = 0; i < nd; i++) {
+        dims[i] = PyLong_AsSsize_t(PyTuple_GET_ITEM(args[1], i));
+        if (dims[i] < 0) {
+            if (!PyErr_Occurred()) PyErr_SetString(PyExc_ValueError, "packed: negative size");
+            return NULL;
+        }
+        count *= dims[i];
+    }
+    PyObject *v = args[0];
+    const int held = PyObject_TypeCheck(v, &StorageType) && ((storage_t *)v)->n > 0;
+    if (!held && PyObject_TypeCheck(v, &StorageType)) v = ((storage_t *)v)->c != NULL ? ((storage_t *)v)->c : Py_None; /* its `_c` */
+    const Py_ssize_t n = held ? ((storage_t *)v)->n : PyTuple_CheckExact(v) ? PyTuple_GET_SIZE(v) : -1;
+    if (n != count) {
+        PyErr_Format(PyExc_TypeError, "packed: %zd floats for shape of %zd", n, (Py_ssize_t)count);
+        return NULL;
+    }
+    PyObject *buf = PyBytes_FromStringAndSize(NULL, (Py_ssize_t)(sizeof(double) * (size_t)n));
+    if (buf == NULL) return NULL;
+    double *d = (double *)PyBytes_AS_STRING(buf);
+    if (held) memcpy(d, ((storage_t *)v)->f, sizeof(double) * (size_t)n);
+    for (Py_ssize_t i = 0; !held && i < n; i++) {
+        PyObject *x = PyTuple_GET_ITEM(v, i);
+        if (PyFloat_CheckExact(x)) d[i] = PyFloat_AS_DOUBLE(x);
+        else if ((d[i] = PyFloat_AsDouble(x)) == -1.0 && PyErr_Occurred()) {
+            Py_DECREF(buf);
+            return NULL;
+        }
+    }
+    PyObject *a = PyArray_NewFromDescr(&PyArray_Type, PyArray_DescrFromType(NPY_DOUBLE), nd, dims, NULL, d, NPY_ARRAY_C_CONTIGUOUS | NPY_ARRAY_ALIGNED, NULL);
+    if (a == NULL) {
+        Py_DECREF(buf);
+        return NULL;
+    }
+    if (PyArray_SetBaseObject((PyArrayObject *)a, buf) < 0) { /* steals buf */
+        Py_DECREF(a);
+        return NULL;
+    }
+    return a;
+}
+
 /* ---- kernel makers: one value from a kernel of one value's inputs, in one call ----
  * kernel_maker(entry, type, names, values, atoms, guarded, takes) gives f(*inputs): each of the entry's
  * inputs is a value of one of the types `takes` (its floats held in Storage), an exact float64 NumPy vector, or a list or tuple of floats or ints,
@@ -1185,6 +1237,7 @@ static PyMethodDef methods[] = {
     {"keyed_constructor", keyed_constructor, METH_VARARGS, "keyed_constructor(owner, name, doc, fallback, table, keyword): a classmethod that finds a kernel maker by two strings"},
     {"fast_operators", fast_operators, METH_O, "fast_operators(cls): the names of cls's operators run through the extension's slots"},
     {"finite_floats", (PyCFunction)(void (*)(void))finite_floats, METH_FASTCALL, "finite_floats(x, n): the n floats of one finite value, or None"},
+    {"packed", (PyCFunction)(void (*)(void))packed, METH_FASTCALL, "packed(values, shape): a read-only float64 array of one value's floats"},
     {"kernel_maker", kernel_maker, METH_VARARGS, "kernel_maker(entry, type, names, values, atoms, guarded, takes): f(*inputs), one value from a kernel"},
     {"value_maker", value_maker, METH_VARARGS, "value_maker(type, names, atoms): f(*values), one value of `type` with its slots `names` set"},
     {"run", (PyCFunction)(void (*)(void))run, METH_FASTCALL, "run(index, out, threads, *inputs): a compiled loop over a flat batch"},

@@ -164,6 +164,11 @@ def compiled_finite_floats() -> Any:
     return None if _EXT is None else _EXT.finite_floats
 
 
+def compiled_packed() -> Any:
+    """The extension's :func:`xyzw.backend.values.packed` (the same arrays, made in C), or None."""
+    return None if _EXT is None else _EXT.packed
+
+
 def storage_base() -> type | None:
     """The extension's ``Storage`` type (the slots ``_a`` and ``_c``, with one value's floats held as doubles
     beside them, where the fast operations read them), the base of :class:`xyzw.backend.values.Lazy` where

@@ -102,9 +102,15 @@ def _packer(k: int) -> Any:
     return p
 
 
-def packed(values: Any, shape: tuple[int, ...]) -> Any:
-    """Python floats -> a read-only float64 array of ``shape`` (over an immutable buffer)."""
+def packed_python(values: Any, shape: tuple[int, ...]) -> Any:
+    """Python floats -> a read-only float64 array of ``shape`` (over an immutable buffer, so that it cannot be
+    made writeable again). :data:`packed` is this function, or the extension's twin of it in C (which also
+    takes a value holding its floats as doubles) where that is built."""
     return _NDARRAY(shape, _F64, _packer(len(values))(*values))
+
+
+packed: Any = _extension.compiled_packed() or packed_python
+_PACKS_VALUES = packed is not packed_python
 
 
 def single_components(a: Any, shape: tuple[int, ...]) -> tuple[float, ...] | None:
@@ -293,8 +299,8 @@ class Lazy(NumpyLike, Frozen, _Storage):
             a = self._a
         except AttributeError:  # one value's floats, whose array is made now
             a = None
-        if a is None:
-            a = packed(self._c, self.TRAILING)
+        if a is None:  # the extension's packed reads a value's doubles, without its tuple
+            a = packed(self if _PACKS_VALUES else self._c, self.TRAILING)
             _set_lazy_a(self, a)
         return a
 

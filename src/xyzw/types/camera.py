@@ -263,6 +263,8 @@ class Projection(Frozen):
                 matrix = packed(m, (4, 4))  # read-only already
             except (struct.error, TypeError):
                 matrix = readonly(np.array(m, dtype=float).reshape(4, 4))
+        if cls is Projection and _make_projection is not None:  # one C call
+            return _make_projection(matrix, forward, depth_range, near, far, kind)  # type: ignore[no-any-return]
         obj = object.__new__(cls)
         set_matrix, set_forward, set_depth, set_near, set_far, set_kind = _PROJECTION_SETTERS
         set_matrix(obj, matrix)
@@ -403,6 +405,7 @@ class Projection(Frozen):
 
 
 _PROJECTION_SETTERS = slot_setters(Projection, "matrix", "forward", "depth_range", "near", "far", "kind")
+_make_projection = _x.value_maker(Projection, ("matrix", "forward", "depth_range", "near", "far", "kind"))  # one projection, in C (None: not built)
 
 
 class Viewport(Frozen):

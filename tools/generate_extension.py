@@ -232,7 +232,10 @@ def main_source(traced: list[Traced], files: tuple[str, ...], digest: str) -> st
     )
     methods = "".join(f'    {{"scalar_{i}", (PyCFunction)(void (*)(void))xyzw_scalar_{i}, METH_FASTCALL, NULL}},\n' for i in range(len(traced)))
     max_in = max(len(t.in_names) for t in traced)
-    template = (Path(__file__).parent / "extension_main.c").read_text()
+    here = Path(__file__).parent
+    # the module around the loops, with the value types' C (storage and makers, then fast operations) inside
+    parts = (here / "extension_values.c").read_text() + "\n" + (here / "extension_fast.c").read_text()
+    template = (here / "extension_main.c").read_text().replace("/*VALUE_TYPES*/", parts)
     return (
         template.replace("/*DECLS*/", decls)
         .replace("/*ENTRIES*/", entries)

@@ -336,7 +336,7 @@ def test_the_compiled_packed_makes_the_python_ones_array(shape):
 
     assert values.packed is not values.packed_python
     n = int(np.prod(shape))
-    floats = tuple(float(v) for v in np.random.default_rng(n).normal(size=n - 1)) + (-0.0,)  # -0.0 keeps its sign
+    floats = (*(float(v) for v in np.random.default_rng(n).normal(size=n - 1)), -0.0)  # -0.0 keeps its sign
     got, want = values.packed(floats, shape), values.packed_python(floats, shape)
     assert got.shape == want.shape and got.dtype == want.dtype and got.tobytes() == want.tobytes()
     assert not got.flags.writeable and type(got.base) is bytes and got.flags.c_contiguous

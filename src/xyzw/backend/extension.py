@@ -228,12 +228,17 @@ def fast_operators(cls: type) -> tuple[str, ...]:
 
 
 def _text_signature(name: str, fn: Any) -> str:
-    """The docstring of a method descriptor: its signature first (``inspect.signature`` reads it), then the
-    Python method's docstring."""
+    """The docstring of a C method or classmethod over the Python function ``fn``: its signature first, as
+    ``inspect.signature`` reads it (annotations left out, the first parameter marked ``$``), then ``fn``'s
+    docstring."""
     import inspect
 
-    params = ", ".join(["$self", *(p for p in list(inspect.signature(fn).parameters)[1:])])
-    return f"{name}({params})\n--\n\n{inspect.getdoc(fn) or ''}"
+    sig = inspect.signature(fn)
+    bare = sig.replace(
+        parameters=[p.replace(annotation=inspect.Parameter.empty) for p in sig.parameters.values()],
+        return_annotation=inspect.Signature.empty,
+    )
+    return f"{name}{str(bare).replace('(', '($', 1)}\n--\n\n{inspect.getdoc(fn) or ''}"
 
 
 def install_keyed_constructor(cls: type, name: str, table: dict[str, dict[str, Any]], keyword: str) -> None:
@@ -244,18 +249,9 @@ def install_keyed_constructor(cls: type, name: str, table: dict[str, dict[str, A
     valid keys. Called by a type's module right after its classes are defined."""
     if _EXT is None:
         return
-    import inspect
-
     fallback = vars(cls)[name].__func__
     _python_methods[(cls, name)] = fallback
-    sig = inspect.signature(fallback)
-    bare = sig.replace(
-        parameters=[p.replace(annotation=inspect.Parameter.empty) for p in sig.parameters.values()],
-        return_annotation=inspect.Signature.empty,
-    )
-    text = str(bare).replace("(cls", "($cls", 1)
-    doc = f"{name}{text}\n--\n\n{inspect.getdoc(fallback) or ''}"
-    setattr(cls, name, _EXT.keyed_constructor(cls, name, doc, fallback, table, keyword))
+    setattr(cls, name, _EXT.keyed_constructor(cls, name, _text_signature(name, fallback), fallback, table, keyword))
 
 
 def _takes_self_alone(fn: Any) -> bool:

@@ -132,7 +132,7 @@ _TO_QUAT: dict[tuple[tuple[int, int, int], str], Traced] = {}
 
 
 _EULER_ONE: dict[tuple[str, str], Traced] = {}  # (seq, frame) as given, once valid -> one triple's function
-_EULER_MAKE: dict[str, dict[str, Any]] = {}  # frame, then seq, as given, once valid -> one Rotation from a triple, in C
+_EULER_MAKE: dict[str, dict[str, Any]] = {}  # frame, then seq, as given, once valid -> the maker that from_euler's C classmethod runs
 
 
 def one_triple(axes: tuple[int, int, int], frame: str) -> Traced:
@@ -415,14 +415,6 @@ class Rotation(Lazy):
 
         ``seq`` may also name one or two axes (``"Z"``, ``"XY"``), with angles ``(..., len(seq))`` (one
         axis: a single number too): the rotations about them in the same order and frame."""
-        if degrees is False and cls is Rotation:
-            # one triple of a convention seen before (as given), in one C call where the extension is built
-            try:
-                make = _EULER_MAKE[frame][seq]
-            except (KeyError, TypeError):  # not seen yet, or not hashable: the checks below name it
-                make = None
-            if make is not None and (r := make(angles)) is not None:
-                return r  # type: ignore[no-any-return]
         if type(angles) is _NDARRAY and degrees is False and type(seq) is str and type(frame) is str:
             # one float64 triple of a convention seen before (as given): its floats through the kernel
             one = _EULER_ONE.get((seq, frame))

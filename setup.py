@@ -19,7 +19,8 @@ SOURCES = [f"build/xyzw-generated/_ext_part{k}.c" for k in range(PARTS)] + ["bui
 
 # each + - * / and sqrt rounded as Python and NumPy round it: no contraction into FMA, no fast-math; without
 # errno and trapping, sqrt is an instruction and both sides of a select may be computed, so the loops vectorise
-UNIX_FLAGS = ["-O3", "-ffp-contract=off", "-fno-math-errno", "-fno-trapping-math", "-std=c99", "-Wno-unused-function"]
+# -g0: no debugging sections, which would make the library five times the size of its code
+UNIX_FLAGS = ["-O3", "-g0", "-ffp-contract=off", "-fno-math-errno", "-fno-trapping-math", "-std=c99", "-Wno-unused-function"]
 MSVC_FLAGS = ["/O2", "/fp:precise"]
 
 

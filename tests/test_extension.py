@@ -124,6 +124,56 @@ def test_every_loop_gives_the_numpy_paths_numbers(e):
     np.testing.assert_array_equal(_loop(e, arrays, numbers, threads=3), got)
 
 
+def _singular(e, rng):
+    """Inputs at the points where a kernel's selects pick their rarer side (the generator may run that side in a
+    branch of its own): gimbal locks, the identity and its negation, zero and tiny angles, a half turn."""
+    w = e.widths[0]
+    if w == 4:
+        static = dict(e.static)
+        rows = [(1.0, 0.0, 0.0, 0.0), (-1.0, 0.0, 0.0, 0.0), (0.0, 1.0, 0.0, 0.0), (1.0, 1e-9, 0.0, 0.0)]
+        if "axes" in static:
+            seq = "".join("XYZ"[i] for i in static["axes"])
+            proper = seq[0] == seq[2]
+            frame = "intrinsic" if static["intrinsic"] else "extrinsic"
+            mids = (0.0, np.pi, 1e-9) if proper else (np.pi / 2, -np.pi / 2, np.pi / 2 - 1e-9)
+            for mid in mids:
+                angles = np.column_stack([rng.uniform(-3, 3, 4), np.full(4, mid), rng.uniform(-3, 3, 4)])
+                rows += [tuple(r) for r in xw.Rotation.from_euler(angles, seq, frame=frame).wxyz]
+        a = np.array(rows)
+    elif w == 16:  # rigid transforms of no turn, a tiny turn and a half turn
+        a = np.tile(np.eye(4), (3, 1, 1))
+        a[:, :3, 3] = rng.standard_normal((3, 3))
+        a[1, :3, :3] = xw.Rotation.from_rotvec([1e-9, 0.0, 0.0]).as_matrix()
+        a[2, :3, :3] = xw.Rotation.from_rotvec([0.0, np.pi, 0.0]).as_matrix()
+        a = a.reshape(3, 16)
+    else:  # tangent vectors: no turn, a tiny one, a half turn, with and without a translation
+        a = np.zeros((6, w))
+        a[1, 0], a[2, 1], a[4, 0] = 1e-9, np.pi, 1e-9
+        if w == 6:
+            a[3:, 3:] = rng.standard_normal((3, 3))
+    n = a.shape[0]
+    numbers = [np.full(n, 1e-12) if d in ("tol", "lock_tol") else np.linspace(-1.5, 1.5, n) for d in e.dyn]
+    return a, numbers
+
+
+BRANCHED = [e for e in ENTRIES if e.kernel.rpartition(".")[2] in (
+    "to_euler_angles", "log", "power", "se3_log", "so3_left_jacobian_inverse", "so3_right_jacobian_inverse",
+    "se3_left_jacobian_inverse", "se3_right_jacobian_inverse")]  # fmt: skip
+
+
+@needs_extension
+@pytest.mark.parametrize("e", BRANCHED, ids=[extension.signature(e.kernel, e.widths, dict(e.static), e.dyn) for e in BRANCHED])
+def test_every_loop_gives_the_numpy_paths_numbers_at_singular_points(e):
+    a, numbers = _singular(e, np.random.default_rng(5))
+    want = _numpy_path(e, [a], numbers)
+    got = _loop(e, [a], numbers)
+    np.testing.assert_allclose(got, want, rtol=1e-13, atol=1e-13)
+    for i in range(a.shape[0]):  # the function of one value takes the same sides
+        floats = [float(x) for x in a[i]] + [float(x[i]) for x in numbers]
+        one = extension.scalar(e.kernel, e.widths, dict(e.static), e.dyn)(*floats)
+        np.testing.assert_allclose(np.atleast_1d(np.array(one, dtype=np.float64)), want[i], rtol=1e-13, atol=1e-13)
+
+
 @needs_extension
 @pytest.mark.parametrize("e", ENTRIES, ids=IDS)
 def test_every_function_of_one_value_gives_the_python_floats(e):

@@ -9,6 +9,9 @@ code, which becomes C twice over:
   that the compiler sees constant strides; any other pattern takes a copy with strides read at run time;
 * a function of one value's floats, which returns the result as Python floats.
 
+Where one side of a select needs assignments of its own that call the C library, they run in a branch, only
+where that side is chosen (:func:`_block`); every value that is used comes from the same operations.
+
 The C is compiled without floating-point contraction (``-ffp-contract=off``) and without fast-math, so each
 ``+ - * /`` and ``sqrt`` rounds as it does on Python floats and NumPy arrays; ``sin``, ``atan2`` and the
 other functions are the C library's, as Python's ``math`` module calls them.
@@ -20,6 +23,7 @@ from __future__ import annotations
 
 import hashlib
 import importlib
+import re
 import sys
 from dataclasses import dataclass
 from pathlib import Path
@@ -105,11 +109,126 @@ def c_expr(expr: str) -> str:
     return expr
 
 
+_NAME = re.compile(r"\bt\d+\b")
+# calls into the C library (not single instructions): worth a branch that skips them, where a select does not
+# need them; a loop that calls one is not vectorised anyway, so the branch costs it nothing
+_COSTLY = re.compile(r"\bmath\.(?!sqrt\(|fabs\(|floor\(|ceil\(|copysign\()\w+\(| \*\* ")
+
+
 def statements(t: Traced) -> list[str]:
-    out = []
-    for line, boolean in zip(t.lines, t.booleans, strict=True):
+    """The kernel's assignments as C, the ones that only one side of a select needs moved into a branch of it
+    where they call the C library (:func:`_block`); the same operations on every value that is used."""
+    parsed = []
+    for line in t.lines:
         name, expr = line.split(" = ", 1)
-        out.append(f"const {'int' if boolean else 'double'} {name} = {c_expr(expr)};")
+        parsed.append((name, expr))
+    index = {name: i for i, (name, _) in enumerate(parsed)}
+    users: list[list[int]] = [[] for _ in parsed]
+    for i, (_, expr) in enumerate(parsed):
+        for ref in _NAME.findall(expr):
+            users[index[ref]].append(i)
+    for ref in t.refs:  # an output is needed whatever the selects choose
+        if ref in index:
+            users[index[ref]].append(-1)
+    return _block(list(range(len(parsed))), parsed, index, users, t.booleans)
+
+
+def _select(expr: str) -> tuple[str, str, str] | None:
+    if expr.startswith("(") and " if " in expr:
+        a, rest = expr[1:-1].split(" if ", 1)
+        c, b = rest.split(" else ", 1)
+        return c, a, b
+    return None
+
+
+def _cone(arm: str, at: int, members: set[int], parsed: list[tuple[str, str]], index: dict[str, int],
+          users: list[list[int]]) -> set[int]:  # fmt: skip
+    """The assignments among ``members`` that only the select at ``at`` needs, through its side ``arm``."""
+    i = index.get(arm)
+    if i is None or i not in members or users[i] != [at]:
+        return set()
+    cone = {i}
+    grown = True
+    while grown:
+        grown = False
+        for j in list(cone):
+            for ref in _NAME.findall(parsed[j][1]):
+                k = index[ref]
+                if k in members and k not in cone and all(u in cone for u in users[k]):
+                    cone.add(k)
+                    grown = True
+    return cone
+
+
+_SIN_COS = re.compile(r"math\.(sin|cos)\((\w+)\)")
+
+
+def _worth_a_branch(cone: set[int], parsed: list[tuple[str, str]], free: set[int]) -> bool:
+    """Whether the assignments ``cone`` call the C library, other than a sine (cosine) whose cosine (sine) of
+    the same angle stays outside: the compiler makes the two one ``sincos`` call only where both always run."""
+    keys, first = _value_numbers(parsed)
+    outside = {keys[k] for k in free - cone}
+    for j in cone:
+        expr = parsed[j][1]
+        if not _COSTLY.search(expr):
+            continue
+        m = _SIN_COS.fullmatch(expr)
+        if m is None:
+            return True
+        angle = m.group(2)
+        if _NAME.fullmatch(angle):
+            angle = first[keys[int(angle[1:])]]
+        if f"math.{'cos' if m.group(1) == 'sin' else 'sin'}({angle})" not in outside:
+            return True
+    return False
+
+
+def _value_numbers(parsed: list[tuple[str, str]]) -> tuple[list[str], dict[str, str]]:
+    """Per assignment, its expression with every name replaced by the first name of an equal expression; and
+    from each such expression, that first name."""
+    first: dict[str, str] = {}
+    keys: list[str] = []
+    for name, expr in parsed:
+        key = _NAME.sub(lambda m: first[keys[int(m.group()[1:])]], expr)
+        first.setdefault(key, name)
+        keys.append(key)
+    return keys, first
+
+
+def _block(members: list[int], parsed: list[tuple[str, str]], index: dict[str, int], users: list[list[int]],
+           booleans: list[bool]) -> list[str]:  # fmt: skip
+    """C for the assignments ``members`` (in order). A select whose side needs assignments that nothing else
+    needs, one of them a call into the C library, becomes an ``if``: those assignments run only where that
+    side is chosen (at a gimbal lock, a tiny angle, a zero norm), which gives the same bits."""
+    free = set(members)
+    branches: dict[int, tuple[set[int], set[int]]] = {}
+    for at in reversed(members):  # the outermost select first: a side's cone may hold selects of its own
+        sel = _select(parsed[at][1]) if at in free else None
+        if sel is None:
+            continue
+        _, a, b = sel
+        cone_a = _cone(a, at, free, parsed, index, users) if a != b else set()
+        cone_b = _cone(b, at, free, parsed, index, users) if a != b else set()
+        if _worth_a_branch(cone_a | cone_b, parsed, free):
+            branches[at] = (cone_a, cone_b)
+            free -= cone_a | cone_b
+    out = []
+    for i in members:
+        if i not in free:
+            continue
+        name, expr = parsed[i]
+        kind = "int" if booleans[i] else "double"
+        if i not in branches:
+            out.append(f"const {kind} {name} = {c_expr(expr)};")
+            continue
+        c, a, b = _select(expr)  # type: ignore[misc]
+        cone_a, cone_b = branches[i]
+        inner_a = _block(sorted(cone_a), parsed, index, users, booleans)
+        inner_b = _block(sorted(cone_b), parsed, index, users, booleans)
+        out.append(f"{kind} {name};")
+        out.append(f"if ({c_expr(c)}) {{")
+        out += [f"    {s}" for s in inner_a] + [f"    {name} = {c_expr(a)};", "} else {"]
+        out += [f"    {s}" for s in inner_b] + [f"    {name} = {c_expr(b)};", "}"]
     return out
 
 

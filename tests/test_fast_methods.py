@@ -38,7 +38,8 @@ def _rigid(angles, t):
 
 @needs_extension
 def test_the_common_methods_are_compiled():
-    for cls, name in [(xw.Transform, "inverse"), (xw.Vector, "cross"), (xw.Vector, "normalized")]:
+    for cls, name in [(xw.Transform, "inverse"), (xw.Vector, "cross"), (xw.Vector, "dot"), (xw.Vector, "norm"), (xw.Vector, "normalized"),
+                      (xw.Rotation, "as_matrix")]:
         method, python = vars(cls)[name], extension.python_method(cls, name)
         assert type(method).__name__ == "method_descriptor" and python is not method
         assert method.__name__ == name and list(inspect.signature(method).parameters) == list(inspect.signature(python).parameters)
@@ -106,6 +107,14 @@ def test_each_fast_method_gives_the_python_methods_value(a1, t1, a2, t2, v):
         _same(got, want)
     if any(v):
         _same(q.normalized(), _python(xw.Vector, "normalized")(q))
+    for got, want in [(q.dot(w), _python(xw.Vector, "dot")(q, w)), (q.norm(), _python(xw.Vector, "norm")(q))]:
+        assert type(got) is type(want) is np.float64  # NumPy's scalar, as for a batch's element
+        assert got == want and np.signbit(got) == np.signbit(want)
+    m, want_m = R.as_matrix(), _python(xw.Rotation, "as_matrix")(R)
+    assert type(m) is np.ndarray and m.shape == (3, 3) and m.dtype == np.float64 and not m.flags.writeable
+    assert m.tobytes() == want_m.tobytes()
+    with pytest.raises(ValueError):
+        m.setflags(write=True)  # over immutable bytes, as the Python method's
 
 
 def test_every_other_call_goes_to_the_python_method():
@@ -117,6 +126,14 @@ def test_every_other_call_goes_to_the_python_method():
     assert (A @ xw.Point(1.0, 2.0, 3.0, frame="car")).frame == "world"
     with pytest.raises(xw.FrameMismatchError):
         xw.Vector(1.0, 0, 0, frame="a") + xw.Vector(0, 1.0, 0, frame="b")
+    with pytest.raises(xw.FrameMismatchError):
+        xw.Vector(1.0, 0, 0, frame="a").dot(xw.Vector(0, 1.0, 0, frame="b"))
+    assert xw.Vector(1.0, 0, 0, frame="a").dot(xw.Vector(2.0, 1.0, 0, frame="a")) == 2.0
+    with pytest.raises(TypeError, match="dot"):
+        xw.Vector(1.0, 0, 0).dot(xw.Point(1.0, 0, 0))
+    with pytest.raises(xw.NonFiniteError):
+        xw.Vector(1e200, 0, 0).dot(xw.Vector(1e200, 0, 0))  # an overflow: the Python method raises
+    assert xw.Vector(np.ones((2, 3))).dot(xw.Vector(1.0, 2.0, 3.0)).shape == (2,)
     with pytest.raises(xw.DegenerateInputError, match="zero length"):
         xw.Vector(0.0, 0.0, 0.0).normalized()
     n = xw.Normal(0.0, 0.0, 2.0)  # a subclass: its own methods

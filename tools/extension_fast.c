@@ -26,6 +26,9 @@ typedef struct {
     PyObject *kinds; /* NULL, or (members, table): table[self.kind] or table[self.kind][other.kind], the result's kind or None */
     tinfo_t self;
     int entry, nonzero;
+    int number;      /* the result (result.type unused): 1 the kernel's one number as NumPy's float64 scalar, */
+    int nd;          /* 2 its numbers as a read-only float64 array of shape dims[:nd] (as `packed` makes it) */
+    npy_intp dims[2];
 } fcase_t;
 
 typedef struct {
@@ -92,6 +95,12 @@ static PyObject *fast_try(fast_t *f, PyObject *const *args, Py_ssize_t nargs) {
         double spread = 0.0; /* NaN exactly when an output is inf or NaN: the Python method raises the overflow */
         for (int j = 0; j < k->n_out; j++) spread += out[j] - out[j];
         if (spread != 0.0) return NULL;
+        if (c->number == 1) {
+            PyObject *number = PyArrayScalar_New(Double);
+            if (number != NULL) PyArrayScalar_ASSIGN(number, Double, out[0]);
+            return number;
+        }
+        if (c->number == 2) return packed_doubles(out, c->nd, (npy_intp *)c->dims);
         storage_t *r = new_value(c->result.type);
         if (r == NULL) return NULL;
         memcpy(r->f, out, sizeof(double) * (size_t)k->n_out);
@@ -293,7 +302,8 @@ static void fast_clear(fast_t *f) {
 }
 
 /* the cases of a fast operation of `owner`; each is (other type, False for none, None for the owner;
- * compiled entry; result type, None for the owner; (kind members, table) or None; nonzero) */
+ * compiled entry; result type, None for the owner, numpy.float64 for the kernel's one number, a shape for
+ * its numbers as a read-only array; (kind members, table) or None; nonzero) */
 static int fast_make(fast_t *f, PyTypeObject *owner, PyObject *cases) {
     const Py_ssize_t n = PyTuple_GET_SIZE(cases);
     if (n > MAX_CASES) {
@@ -314,9 +324,23 @@ static int fast_make(fast_t *f, PyTypeObject *owner, PyObject *cases) {
         c->nonzero = nonzero;
         PyObject *other_type = other == Py_False ? NULL : other == Py_None ? (PyObject *)owner : other;
         PyObject *result_type = result == Py_None ? (PyObject *)owner : result;
+        c->number = result_type == (PyObject *)&PyDoubleArrType_Type;
+        if (PyTuple_Check(result) && PyTuple_GET_SIZE(result) >= 1 && PyTuple_GET_SIZE(result) <= 2) { /* an array's shape */
+            npy_intp size = 1;
+            c->number = 2;
+            c->nd = (int)PyTuple_GET_SIZE(result);
+            for (int d = 0; d < c->nd; d++) size *= (c->dims[d] = PyLong_AsSsize_t(PyTuple_GET_ITEM(result, d)));
+            if (PyErr_Occurred()) goto fail;
+            if (size != COMPUTES[entry].n_out) {
+                PyErr_Format(PyExc_TypeError, "fast operation case %zd: an array of shape %R for %d numbers", i, result, COMPUTES[entry].n_out);
+                goto fail;
+            }
+            result_type = (PyObject *)&PyArray_Type;
+        }
         const entry_t *e = &ENTRIES[entry];
         if ((other_type != NULL) + 1 != e->n_in || !PyType_Check(result_type) || (other_type != NULL && !PyType_Check(other_type)) ||
-            e->widths[0] > MAX_FLOATS || (e->n_in > 1 && e->widths[1] > MAX_FLOATS) || COMPUTES[entry].n_out > MAX_FLOATS) {
+            e->widths[0] > MAX_FLOATS || (e->n_in > 1 && e->widths[1] > MAX_FLOATS) || COMPUTES[entry].n_out > MAX_FLOATS ||
+            (c->number == 1 && COMPUTES[entry].n_out != 1)) {
             PyErr_Format(PyExc_TypeError, "fast operation case %zd does not fit compiled kernel %d (%s)", i, entry, LOOP_SIGNATURES[entry]);
             goto fail;
         }
@@ -329,7 +353,7 @@ static int fast_make(fast_t *f, PyTypeObject *owner, PyObject *cases) {
             Py_INCREF(kinds);
         }
         const int with_kind = kinds != Py_None;
-        if (tinfo_make(&c->self, owner, with_kind) < 0 || tinfo_make(&c->result, (PyTypeObject *)result_type, with_kind) < 0 ||
+        if (tinfo_make(&c->self, owner, with_kind) < 0 || (!c->number && tinfo_make(&c->result, (PyTypeObject *)result_type, with_kind) < 0) ||
             (other_type != NULL && tinfo_make(&c->other, (PyTypeObject *)other_type, with_kind) < 0))
             goto fail;
     }

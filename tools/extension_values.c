@@ -221,6 +221,9 @@ static PyObject *finite_floats(PyObject *self, PyObject *const *args, Py_ssize_t
     return float_tuple(v, (int)n);
 }
 
+static PyObject *packed_doubles(const double *f, int nd, npy_intp *dims);
+static PyObject *array_over(PyObject *buf, int nd, npy_intp *dims);
+
 /* ---- packed(values, shape): a read-only float64 array over an immutable bytes buffer ----
  * values is a tuple of Python floats or a value holding its doubles (Storage); shape's sizes multiply to
  * their count. As xyzw.backend.values.packed_python makes it: the bytes are the array's base, so its
@@ -249,11 +252,11 @@ static PyObject *packed(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
         PyErr_Format(PyExc_TypeError, "packed: %zd floats for shape of %zd", n, (Py_ssize_t)count);
         return NULL;
     }
+    if (held) return packed_doubles(((storage_t *)v)->f, nd, dims);
     PyObject *buf = PyBytes_FromStringAndSize(NULL, (Py_ssize_t)(sizeof(double) * (size_t)n));
     if (buf == NULL) return NULL;
     double *d = (double *)PyBytes_AS_STRING(buf);
-    if (held) memcpy(d, ((storage_t *)v)->f, sizeof(double) * (size_t)n);
-    for (Py_ssize_t i = 0; !held && i < n; i++) {
+    for (Py_ssize_t i = 0; i < n; i++) {
         PyObject *x = PyTuple_GET_ITEM(v, i);
         if (PyFloat_CheckExact(x)) d[i] = PyFloat_AS_DOUBLE(x);
         else if ((d[i] = PyFloat_AsDouble(x)) == -1.0 && PyErr_Occurred()) {
@@ -261,6 +264,22 @@ static PyObject *packed(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
             return NULL;
         }
     }
+    return array_over(buf, nd, dims);
+}
+
+/* the read-only array of the doubles `f` in the shape `dims` (as packed makes it) */
+static PyObject *packed_doubles(const double *f, int nd, npy_intp *dims) {
+    npy_intp n = 1;
+    for (int i = 0; i < nd; i++) n *= dims[i];
+    PyObject *buf = PyBytes_FromStringAndSize(NULL, (Py_ssize_t)(sizeof(double) * (size_t)n));
+    if (buf == NULL) return NULL;
+    memcpy(PyBytes_AS_STRING(buf), f, sizeof(double) * (size_t)n);
+    return array_over(buf, nd, dims);
+}
+
+/* the array over the doubles of `buf`, which it takes (its base) */
+static PyObject *array_over(PyObject *buf, int nd, npy_intp *dims) {
+    double *d = (double *)PyBytes_AS_STRING(buf);
     PyObject *a = PyArray_NewFromDescr(&PyArray_Type, PyArray_DescrFromType(NPY_DOUBLE), nd, dims, NULL, d, NPY_ARRAY_C_CONTIGUOUS | NPY_ARRAY_ALIGNED, NULL);
     if (a == NULL) {
         Py_DECREF(buf);

@@ -266,8 +266,9 @@ def install_fast_methods(cls: type, **methods: tuple[tuple[Any, Any, tuple[int, 
 
     Each case is ``(other, kernel, widths, result, kinds, nonzero)``: the exact type of the second operand
     (:data:`ONE_OPERAND` for none, :data:`OWNER` for ``cls``), the kernel and the widths of its signature,
-    the result's type, and for transforms a dict from ``self.kind`` (or ``(self.kind, other.kind)``) to the
-    result's kind. The C code takes a call when the operands are of exactly those types, single float64
+    the result's type (``numpy.float64``: the kernel's one number, as NumPy's scalar; a shape such as
+    ``(3, 3)``: its numbers as a read-only array, as :func:`xyzw.backend.values.packed` makes it), and for
+    transforms a dict from ``self.kind`` (or ``(self.kind, other.kind)``) to the result's kind. The C code takes a call when the operands are of exactly those types, single float64
     values with no frame tags (every slot their types name in ``_TAGS`` None), of a kind the dict holds,
     and (with ``nonzero``) ``self`` not all zeros; it runs the kernel's compiled function and makes the
     result, tags None. Every other call goes, unchanged, to the Python method, whose numbers, errors and

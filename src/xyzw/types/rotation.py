@@ -944,4 +944,5 @@ _x.install_fast_methods(
         (Vector, _q.rotate, (4, 3), Vector, None, False),
         (Point, _q.rotate, (4, 3), Point, None, False),
     ),
+    as_matrix=((_x.ONE_OPERAND, _q.to_matrix, (4,), (3, 3), None, False),),
 )

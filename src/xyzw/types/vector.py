@@ -499,6 +499,8 @@ _x.install_fast_methods(
     __sub__=((_x.OWNER, _vec.sub, (3, 3), _x.OWNER, None, False),),
     __neg__=((_x.ONE_OPERAND, _vec.neg, (3,), _x.OWNER, None, False),),
     cross=((_x.OWNER, _vec.cross, (3, 3), _x.OWNER, None, False),),
+    dot=((_x.OWNER, _vec.dot, (3, 3), np.float64, None, False),),
+    norm=((_x.ONE_OPERAND, _vec.norm, (3,), np.float64, None, False),),
     normalized=((_x.ONE_OPERAND, _vec.normalize, (3,), _x.OWNER, None, True),),
 )
 _x.install_fast_methods(Normal, __add__=(), __sub__=())  # a subclass of Vector: the two meet in one slot

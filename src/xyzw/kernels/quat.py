@@ -402,7 +402,10 @@ def to_euler(q: Q, axes: tuple[int, int, int], intrinsic: bool, lock_tol: Any) -
     # (a + ib)(c ± id): no sum of two rounded angles to round and wrap again (half the worst error)
     plus = num.atan2_0(b * c + a * d, a * c - b * d)
     minus = num.atan2_0(b * c - a * d, a * c + b * d)
-    h_cd, h_ab = num.hypot0(c, d), num.hypot0(a, b)
+    # |c + id| and |a + ib| by the square root (an instruction, IEEE-rounded on every backend) rather than
+    # hypot (a library call): a, b, c, d are sums of a unit quaternion's components, so no square over- or
+    # underflows where it matters (a square below 1e-308 is an angle error below 1e-154)
+    h_cd, h_ab = num.sqrt0(c * c + d * d), num.sqrt0(a * a + b * b)
     if symmetric:
         mid = 2 * num.atan2_0(h_cd, h_ab)
         near0 = num.abs(mid) <= lock_tol

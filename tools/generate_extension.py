@@ -130,7 +130,7 @@ def statements(t: Traced) -> list[str]:
     for ref in t.refs:  # an output is needed whatever the selects choose
         if ref in index:
             users[index[ref]].append(-1)
-    return _block(list(range(len(parsed))), parsed, index, users, t.booleans)
+    return _block(list(range(len(parsed))), parsed, index, users, t.booleans, _value_numbers(parsed))
 
 
 def _select(expr: str) -> tuple[str, str, str] | None:
@@ -163,10 +163,10 @@ def _cone(arm: str, at: int, members: set[int], parsed: list[tuple[str, str]], i
 _SIN_COS = re.compile(r"math\.(sin|cos)\((\w+)\)")
 
 
-def _worth_a_branch(cone: set[int], parsed: list[tuple[str, str]], free: set[int]) -> bool:
+def _worth_a_branch(cone: set[int], parsed: list[tuple[str, str]], free: set[int], numbers: tuple[list[str], dict[str, str]]) -> bool:
     """Whether the assignments ``cone`` call the C library, other than a sine (cosine) whose cosine (sine) of
     the same angle stays outside: the compiler makes the two one ``sincos`` call only where both always run."""
-    keys, first = _value_numbers(parsed)
+    keys, first = numbers
     outside = {keys[k] for k in free - cone}
     for j in cone:
         expr = parsed[j][1]
@@ -196,7 +196,7 @@ def _value_numbers(parsed: list[tuple[str, str]]) -> tuple[list[str], dict[str, 
 
 
 def _block(members: list[int], parsed: list[tuple[str, str]], index: dict[str, int], users: list[list[int]],
-           booleans: list[bool]) -> list[str]:  # fmt: skip
+           booleans: list[bool], numbers: tuple[list[str], dict[str, str]]) -> list[str]:  # fmt: skip
     """C for the assignments ``members`` (in order). A select whose side needs assignments that nothing else
     needs, one of them a call into the C library, becomes an ``if``: those assignments run only where that
     side is chosen (at a gimbal lock, a tiny angle, a zero norm), which gives the same bits."""
@@ -209,7 +209,7 @@ def _block(members: list[int], parsed: list[tuple[str, str]], index: dict[str, i
         _, a, b = sel
         cone_a = _cone(a, at, free, parsed, index, users) if a != b else set()
         cone_b = _cone(b, at, free, parsed, index, users) if a != b else set()
-        if _worth_a_branch(cone_a | cone_b, parsed, free):
+        if _worth_a_branch(cone_a | cone_b, parsed, free, numbers):
             branches[at] = (cone_a, cone_b)
             free -= cone_a | cone_b
     out = []
@@ -223,8 +223,8 @@ def _block(members: list[int], parsed: list[tuple[str, str]], index: dict[str, i
             continue
         c, a, b = _select(expr)  # type: ignore[misc]
         cone_a, cone_b = branches[i]
-        inner_a = _block(sorted(cone_a), parsed, index, users, booleans)
-        inner_b = _block(sorted(cone_b), parsed, index, users, booleans)
+        inner_a = _block(sorted(cone_a), parsed, index, users, booleans, numbers)
+        inner_b = _block(sorted(cone_b), parsed, index, users, booleans, numbers)
         out.append(f"{kind} {name};")
         out.append(f"if ({c_expr(c)}) {{")
         out += [f"    {s}" for s in inner_a] + [f"    {name} = {c_expr(a)};", "} else {"]

@@ -247,8 +247,26 @@ def test_an_extension_built_from_other_kernels_is_not_used(monkeypatch):
     if not BUILT or PURE:
         pytest.skip("no extension here")
     monkeypatch.setattr(extension, "source_hash", lambda files: "another")
+    monkeypatch.setattr(extension, "source_stamps", lambda files: "another")
     module, why = _load_again()
     assert module is None and "other kernel sources" in why
+
+
+def test_sources_as_new_as_their_install_are_checked_by_their_checksum(monkeypatch):
+    # a wheel's files carry the time of their install, not of the build: the checksum decides
+    if not BUILT or PURE:
+        pytest.skip("no extension here")
+    monkeypatch.setattr(extension, "source_stamps", lambda files: "installed later")
+    module, why = _load_again()
+    assert module is not None and why == "loaded"
+
+
+def test_the_build_records_the_stamps_of_the_sources_it_read():
+    if not BUILT or PURE:
+        pytest.skip("no extension here")
+    files = tuple(extension._EXT.SOURCE_FILES)
+    assert extension.source_hash(files) == extension._EXT.SOURCE_HASH
+    assert len(extension._EXT.SOURCE_STAMPS.split(";")) == len(files)
 
 
 def test_xyzw_pure_turns_the_extension_off(monkeypatch):

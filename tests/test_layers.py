@@ -55,3 +55,34 @@ def test_a_cycle_is_found():
             return {"a": {"b"}, "b": {"a"}, "c": set()}[m]
 
     assert _cycles(Graph()) == [["a", "b"]]
+
+
+_LAZY_MODULES = ("xyzw.types.camera", "xyzw.types.interpolation", "xyzw.interop.frames")
+
+
+def test_import_xyzw_leaves_the_camera_splines_and_frame_graphs_for_their_first_use():
+    import subprocess
+    import sys
+
+    code = (
+        "import sys, xyzw as xw\n"
+        f"print([m for m in {_LAZY_MODULES!r} if m in sys.modules])\n"
+        "names = [n for n in xw.__all__ if getattr(xw, n, None) is None]\n"
+        "print(names, [m for m in {_LAZY_MODULES!r} if m not in sys.modules])\n"
+        "print(sorted(set(xw.__all__) - set(dir(xw))))\n"
+    ).replace("{_LAZY_MODULES!r}", repr(_LAZY_MODULES))
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout.split("\n")
+    assert out[0] == "[]"  # none loaded by the import
+    assert out[1] == "[] []"  # every public name resolves, and that loads them
+    assert out[2] == "[]"  # dir() lists them before they load
+
+
+def test_a_lazy_name_is_the_class_its_module_defines():
+    import xyzw as xw
+    from xyzw.interop.frames import FrameGraph
+    from xyzw.types.camera import Camera, project
+    from xyzw.types.interpolation import Slerp
+
+    assert (xw.Camera, xw.project, xw.Slerp, xw.FrameGraph) == (Camera, project, Slerp, FrameGraph)
+    with pytest.raises(AttributeError, match="no attribute 'Kamera'"):
+        xw.Kamera  # noqa: B018

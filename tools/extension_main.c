@@ -45,6 +45,7 @@ static const char *LOOP_SIGNATURES[N_ENTRIES] = {
 static const int LOOP_WIDTHS[2 * N_ENTRIES] = {/*LOOP_WIDTHS*/};
 static const char *SOURCE_FILES[/*N_SOURCE_FILES*/] = {/*SOURCE_FILES*/};
 static const char *SOURCE_HASH = /*SOURCE_HASH*/;
+static const char *SOURCE_STAMPS = /*SOURCE_STAMPS*/;
 
 typedef struct {
     void (*fn)(const double *x, double *out);
@@ -319,6 +320,7 @@ PyMODINIT_FUNC PyInit__ext(void) {
     if (PyModule_AddObject(m, "SOURCE_FILES", files) < 0) goto fail;
     files = NULL;
     if (PyModule_AddStringConstant(m, "SOURCE_HASH", SOURCE_HASH) < 0) goto fail;
+    if (PyModule_AddStringConstant(m, "SOURCE_STAMPS", SOURCE_STAMPS) < 0) goto fail;
     return m;
 fail:
     Py_XDECREF(sigs);

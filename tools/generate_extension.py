@@ -32,7 +32,7 @@ from typing import Any
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT / "src"))
 
-from xyzw.backend.extension import signature, source_hash  # noqa: E402
+from xyzw.backend.extension import signature, source_hash, source_stamps  # noqa: E402
 from xyzw.backend.trace import Tracer, literal, trace  # noqa: E402
 from xyzw.kernels import catalogue  # noqa: E402
 from xyzw.kernels.num import NONFINITE_OK  # noqa: E402
@@ -367,6 +367,7 @@ def main_source(traced: list[Traced], files: tuple[str, ...], digest: str) -> st
         .replace("/*SOURCE_FILES*/", ", ".join(_c_string(f) for f in files))
         .replace("/*N_SOURCE_FILES*/", str(len(files)))
         .replace("/*SOURCE_HASH*/", _c_string(digest))
+        .replace("/*SOURCE_STAMPS*/", _c_string(source_stamps(files)))
     )
 
 

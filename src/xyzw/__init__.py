@@ -10,10 +10,9 @@ from __future__ import annotations
 
 import importlib
 import importlib.machinery
-import importlib.util
 import sys
 from types import ModuleType
-from typing import Any
+from typing import TYPE_CHECKING, Any, cast
 
 from xyzw.arrays import basis, linalg, vec
 from xyzw.backend.dispatch import set_fused
@@ -30,16 +29,27 @@ from xyzw.errors import (
     SingularMatrixError,
     XyzwError,
 )
-from xyzw.interop import display, frames
-from xyzw.interop.frames import FrameGraph, UnknownFrameError
+from xyzw.interop import display
 from xyzw.types import euler
-from xyzw.types.camera import Camera, Frustum, Projection, Viewport, project, unproject
 from xyzw.types.euler import Euler, wrap_angle
-from xyzw.types.interpolation import RotationSpline, Slerp
 from xyzw.types.quaternion import Quaternion
 from xyzw.types.rotation import Rotation
 from xyzw.types.transform import Decomposition, Transform, TransformKind
 from xyzw.types.vector import Homogeneous, Normal, Point, Vector
+
+if TYPE_CHECKING:
+    from xyzw.interop.frames import FrameGraph, UnknownFrameError
+    from xyzw.types.camera import Camera, Frustum, Projection, Viewport, project, unproject
+    from xyzw.types.interpolation import RotationSpline, Slerp
+
+# Names whose modules load on first use: a script that never makes a camera, a spline or a frame graph does
+# not pay for reading them at ``import xyzw``. (Rotation, Transform, Euler and Quaternion load at once:
+# each conversion between them is registered by the module of the type above.)
+_LAZY_NAMES = {
+    **dict.fromkeys(("Camera", "Frustum", "Projection", "Viewport", "project", "unproject"), "xyzw.types.camera"),
+    **dict.fromkeys(("RotationSpline", "Slerp"), "xyzw.types.interpolation"),
+    **dict.fromkeys(("FrameGraph", "UnknownFrameError"), "xyzw.interop.frames"),
+}
 
 # The public modules keep their names (``xyzw.linalg``, ``xyzw.render``, ...) while the code lives in the
 # layer folders: each name is the layer's module itself, not a copy. Apps load on first use.
@@ -71,7 +81,7 @@ class _Alias:  # a meta path finder and its loader (duck-typed: importlib.abc co
         prefix, _, name = fullname.rpartition(".")
         if prefix != __name__ or name not in _PUBLIC_MODULES:
             return None
-        return importlib.util.spec_from_loader(fullname, self)
+        return importlib.machinery.ModuleSpec(fullname, cast(Any, self))  # a loader by its methods
 
     def create_module(self, spec: importlib.machinery.ModuleSpec) -> ModuleType:
         module = importlib.import_module(_PUBLIC_MODULES[spec.name.rpartition(".")[2]])
@@ -93,11 +103,19 @@ for _name, _target in _PUBLIC_MODULES.items():
 
 
 def __getattr__(name: str) -> Any:
+    if name in _LAZY_NAMES:
+        value = getattr(importlib.import_module(_LAZY_NAMES[name]), name)
+        globals()[name] = value
+        return value
     if name in _PUBLIC_MODULES:
         return importlib.import_module(f"{__name__}.{name}")
     if name == "explore":  # the explorer's notebook twin, loaded on first use (ipywidgets only then)
         return importlib.import_module("xyzw.apps.explore").explore
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+def __dir__() -> list[str]:
+    return sorted({*globals(), *_LAZY_NAMES, *_PUBLIC_MODULES})
 
 
 __version__ = "0.1.0"

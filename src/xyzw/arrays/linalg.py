@@ -18,7 +18,6 @@ array([[0.5 , 0.  , 0.  ],
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -297,7 +296,6 @@ def is_rotation(m: Any, atol: float | None = None) -> Any:
     return readonly(np.asarray(ok) if isinstance(ok, np.ndarray | np.bool_) else ok)
 
 
-@dataclass(frozen=True)
 class Classification:
     """Per-element flags describing what a 3x3 (linear) or 4x4 (affine) matrix does.
 
@@ -308,8 +306,23 @@ class Classification:
     ``uniform_scale``: L = s Q with s ≠ 1; ``nonuniform_scale``: the singular values
     of L differ; ``skew``: LᵀL is not diagonal (K ≠ I); ``translation``: t ≠ 0;
     ``singular``: rank-deficient; ``projective``: a 4x4 whose last row is not 0 0 0 1.
+
+    The flags are read-only; two classifications are equal when every flag is. (A plain class, not a
+    dataclass: ``import dataclasses`` costs a millisecond at every ``import xyzw``.)
     """
 
+    __slots__ = _FLAGS = (
+        "orthogonal",
+        "reflection",
+        "rotation",
+        "rigid",
+        "uniform_scale",
+        "nonuniform_scale",
+        "skew",
+        "translation",
+        "singular",
+        "projective",
+    )
     orthogonal: Any
     reflection: Any
     rotation: Any
@@ -320,6 +333,42 @@ class Classification:
     translation: Any
     singular: Any
     projective: Any
+
+    def __init__(
+        self,
+        orthogonal: Any,
+        reflection: Any,
+        rotation: Any,
+        rigid: Any,
+        uniform_scale: Any,
+        nonuniform_scale: Any,
+        skew: Any,
+        translation: Any,
+        singular: Any,
+        projective: Any,
+    ) -> None:
+        flags = (orthogonal, reflection, rotation, rigid, uniform_scale, nonuniform_scale, skew, translation, singular, projective)
+        for name, value in zip(self._FLAGS, flags, strict=True):
+            object.__setattr__(self, name, value)
+
+    def __reduce__(self) -> tuple[type, tuple[Any, ...]]:
+        return Classification, tuple(getattr(self, f) for f in self._FLAGS)
+
+    def __setattr__(self, name: str, value: Any) -> None:
+        raise AttributeError(f"Classification is read-only: cannot set {name!r}")
+
+    def __delattr__(self, name: str) -> None:
+        raise AttributeError(f"Classification is read-only: cannot delete {name!r}")
+
+    def __eq__(self, other: object) -> bool:
+        if type(other) is not Classification:
+            return NotImplemented
+        return all(np.array_equal(getattr(self, f), getattr(other, f)) for f in self._FLAGS)
+
+    __hash__ = None  # type: ignore[assignment]  # the flags are arrays
+
+    def __repr__(self) -> str:
+        return "Classification(" + ", ".join(f"{f}={getattr(self, f)!r}" for f in self._FLAGS) + ")"
 
 
 def classify(m: Any, atol: float | None = None) -> Classification:

@@ -22,7 +22,6 @@ from __future__ import annotations
 
 import importlib
 import os
-import zlib
 from typing import Any
 
 import numpy as np
@@ -50,7 +49,9 @@ def source_hash(files: tuple[str, ...]) -> str:
     """The checksum of the kernel sources ``files`` (paths below the package) that the extension was built
     from: CRC-32 of each path and its bytes, chained (it tells an edited source from the one built; it is not
     a defence against anyone, and costs no import of hashlib at start-up)."""
-    root = os.path.dirname(os.path.dirname(os.path.realpath(__file__)))
+    import zlib  # only where the sources' stamps differ from the build's (see _load)
+
+    root = _package_root()
     crc = 0
     for rel in files:
         crc = zlib.crc32(rel.encode(), crc)
@@ -60,6 +61,24 @@ def source_hash(files: tuple[str, ...]) -> str:
         except OSError:
             crc = zlib.crc32(b"missing", crc)
     return f"crc32:{crc:08x}:{len(files)}"
+
+
+def source_stamps(files: tuple[str, ...]) -> str:
+    """The size and modification time (ns) of each of the kernel sources ``files``: where they are the build's,
+    the sources are the build's, found without reading them (an edit changes both, a checkout the time)."""
+    root = _package_root()
+    stamps = []
+    for rel in files:
+        try:
+            st = os.stat(os.path.join(root, *rel.split("/")))
+            stamps.append(f"{st.st_size}:{st.st_mtime_ns}")
+        except OSError:
+            stamps.append("missing")
+    return ";".join(stamps)
+
+
+def _package_root() -> str:
+    return os.path.dirname(os.path.dirname(os.path.realpath(__file__)))
 
 
 _YES, _NO = ("1", "true", "yes", "on"), ("", "0", "false", "no", "off")
@@ -87,7 +106,10 @@ def _load() -> Any:
     except ImportError:
         _state["status"] = "not built: the kernels run on NumPy and Python floats"
         return None
-    if source_hash(tuple(_ext.SOURCE_FILES)) != _ext.SOURCE_HASH:
+    files = tuple(_ext.SOURCE_FILES)
+    # the stamps match in the tree that was built (an editable install); elsewhere (a wheel's files are as new
+    # as their install) the sources' checksum decides
+    if source_stamps(files) != _ext.SOURCE_STAMPS and source_hash(files) != _ext.SOURCE_HASH:
         _state["status"] = "not used: built from other kernel sources than these (reinstall to rebuild it)"
         return None
     _state["status"] = "loaded"
@@ -229,16 +251,33 @@ def fast_operators(cls: type) -> tuple[str, ...]:
 
 def _text_signature(name: str, fn: Any) -> str:
     """The docstring of a C method or classmethod over the Python function ``fn``: its signature first, as
-    ``inspect.signature`` reads it (annotations left out, the first parameter marked ``$``), then ``fn``'s
-    docstring."""
-    import inspect
+    ``inspect.signature`` would read it (annotations left out, the first parameter marked ``$``), then
+    ``fn``'s docstring. Read from the code object: ``inspect.signature`` costs 40 µs a method at import."""
+    code = fn.__code__
+    names = code.co_varnames
+    n, pos_only, kw_only = code.co_argcount, code.co_posonlyargcount, code.co_kwonlyargcount
+    defaults = fn.__defaults__ or ()
+    kw_defaults = fn.__kwdefaults__ or {}
+    parts = [a if i < n - len(defaults) else f"{a}={defaults[i - n + len(defaults)]!r}" for i, a in enumerate(names[:n])]
+    if pos_only:
+        parts.insert(pos_only, "/")
+    star = n + kw_only
+    if code.co_flags & 0x04:  # CO_VARARGS
+        parts.append("*" + names[star])
+        star += 1
+    elif kw_only:
+        parts.append("*")
+    parts += [a if a not in kw_defaults else f"{a}={kw_defaults[a]!r}" for a in names[n : n + kw_only]]
+    if code.co_flags & 0x08:  # CO_VARKEYWORDS
+        parts.append("**" + names[star])
+    doc = fn.__doc__
+    return f"{name}(${', '.join(parts)})\n--\n\n{_clean_doc(doc) if doc else ''}"
 
-    sig = inspect.signature(fn)
-    bare = sig.replace(
-        parameters=[p.replace(annotation=inspect.Parameter.empty) for p in sig.parameters.values()],
-        return_annotation=inspect.Signature.empty,
-    )
-    return f"{name}{str(bare).replace('(', '($', 1)}\n--\n\n{inspect.getdoc(fn) or ''}"
+
+def _clean_doc(doc: str) -> str:
+    import inspect  # NumPy's import has loaded it already
+
+    return inspect.cleandoc(doc)
 
 
 def install_keyed_constructor(cls: type, name: str, table: dict[str, dict[str, Any]], keyword: str) -> None:
@@ -255,9 +294,8 @@ def install_keyed_constructor(cls: type, name: str, table: dict[str, dict[str, A
 
 
 def _takes_self_alone(fn: Any) -> bool:
-    import inspect
-
-    return len(inspect.signature(fn).parameters) == 1
+    code = fn.__code__
+    return code.co_argcount + code.co_kwonlyargcount == 1 and not code.co_flags & 0x0C  # no *args, no **kwargs
 
 
 def install_fast_methods(cls: type, **methods: tuple[tuple[Any, Any, tuple[int, ...], Any, Any, bool], ...]) -> None:

@@ -15,13 +15,17 @@ from setuptools.command.build_ext import build_ext
 HERE = Path(__file__).resolve().parent
 GENERATED = HERE / "build" / "xyzw-generated"
 PARTS = 4  # tools/generate_extension.py PARTS
-SOURCES = [f"build/xyzw-generated/_ext_part{k}.c" for k in range(PARTS)] + ["build/xyzw-generated/_ext_main.c"]
+SCALAR_PARTS = [f"build/xyzw-generated/_ext_part{k}.c" for k in range(PARTS)]
+SOURCES = [*SCALAR_PARTS, "build/xyzw-generated/_ext_vector.c", "build/xyzw-generated/_ext_main.c"]
 
 # each + - * / and sqrt rounded as Python and NumPy round it: no contraction into FMA, no fast-math; without
 # errno and trapping, sqrt is an instruction and both sides of a select may be computed, so the loops vectorise
 # -g0: no debugging sections, which would make the library five times the size of its code
 UNIX_FLAGS = ["-O3", "-g0", "-ffp-contract=off", "-fno-math-errno", "-fno-trapping-math", "-std=c99", "-Wno-unused-function"]
 MSVC_FLAGS = ["/O2", "/fp:precise"]
+# the parts whose loops run scalar (tools/generate_extension.py vectorised): only the test of each block's
+# outputs is vectorised there, by its `omp simd` (no OpenMP library: -fopenmp-simd reads the pragma alone)
+UNIX_SCALAR_FLAGS = ["-fno-tree-vectorize", "-fopenmp-simd", "-DXYZW_OPENMP_SIMD"]
 
 
 class BuildExt(build_ext):
@@ -37,10 +41,19 @@ class BuildExt(build_ext):
             ext.extra_compile_args = flags
         compile_one = self.compiler.compile
 
+        # (MSVC's vectoriser is left as it is; -fopenmp-simd where the compiler is known to take it)
+        scalar = [] if self.compiler.compiler_type == "msvc" else UNIX_SCALAR_FLAGS if sys.platform.startswith("linux") else UNIX_SCALAR_FLAGS[:1]
+
         def compile_parallel(sources: list[str], *args: Any, **kwargs: Any) -> list[str]:
             # the generated parts of the one extension compile side by side
+            def compile_part(source: str) -> list[str]:
+                extra = kwargs.get("extra_postargs") or []
+                if any(source.replace(os.sep, "/").endswith(p) for p in SCALAR_PARTS):
+                    extra = [*extra, *scalar]
+                return compile_one([source], *args, **{**kwargs, "extra_postargs": extra})
+
             with ThreadPoolExecutor(max_workers=os.cpu_count() or 1) as pool:
-                return [obj for objs in pool.map(lambda s: compile_one([s], *args, **kwargs), sources) for obj in objs]
+                return [obj for objs in pool.map(compile_part, sources) for obj in objs]
 
         self.compiler.compile = compile_parallel
         super().build_extensions()

@@ -8,7 +8,8 @@ a new process, files written by computing, and peak memory.
   to write it; a wheel's install writes it too).
 - First calls: in a fresh interpreter with an empty ``HOME`` (and no cache folder), each of eight batch
   operations on 10⁶ elements timed on its first and its second call; the extra time of the first call, and
-  the script of all eight cold against the same script run again in the same process (warm).
+  the script of all eight cold against the same script run again in the same process (warm). Each is the
+  best of three fresh interpreters (``--processes``): one cold run is one sample of the machine's noise.
 - Files: what the cold script wrote under its ``HOME`` (nothing, as nothing is compiled or cached).
 - Peak memory: resident set of a fresh interpreter that applies a transform to 10⁷ points (input 240 MB,
   output 240 MB), with and without the compiled loops.
@@ -80,6 +81,7 @@ def _run(code: str, env: dict[str, str] | None = None) -> list[float]:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--runs", type=int, default=8)
+    ap.add_argument("--processes", type=int, default=3)
     args = ap.parse_args()
     with_bytecode = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
     _run(_IMPORT, with_bytecode)  # writes the bytecode of any module that has none yet
@@ -87,8 +89,10 @@ def main() -> None:
     numpy_s, total_s = min(imports, key=lambda r: r[1])
     with tempfile.TemporaryDirectory() as home:
         env = {**os.environ, "HOME": home, "XDG_CACHE_HOME": os.path.join(home, ".cache")}
-        timings = _run(_FIRST, env)
-        cold, warm = _run(_SCRIPT, env)
+        samples = [_run(_FIRST, env) for _ in range(args.processes)]
+        timings = [min(column) for column in zip(*samples, strict=True)]
+        scripts = [_run(_SCRIPT, env) for _ in range(args.processes)]
+        cold, warm = min(c for c, _ in scripts), min(w for _, w in scripts)
         written = sorted(str(p.relative_to(home)) for p in Path(home).rglob("*"))
     k = len(timings) // 2
     extra = [round((f - s) * 1e3, 2) for f, s in zip(timings[:k], timings[k:], strict=True)]

@@ -422,3 +422,18 @@ def test_a_value_made_in_c_packs_its_doubles_into_its_array():
     assert v._c == (1.5, 2.5, 0.0)
     T = xw.Transform.from_translation([1.0, 2.0, 3.0]) @ xw.Transform.from_rotation_z(0.5)
     np.testing.assert_allclose((T @ T).matrix, np.asarray(T.matrix) @ np.asarray(T.matrix), rtol=0, atol=1e-14)
+
+
+@needs_extension
+@pytest.mark.parametrize("dtype, big", [(np.float64, 1e200), (np.float32, 1e20)])
+@pytest.mark.parametrize("n, at", [(3000, 0), (3000, 255), (3000, 256), (3000, 257), (3000, 2999), (200_000, 123_457), (200_000, 199_999)])
+def test_a_scalar_loop_finds_an_overflow_in_any_block(dtype, big, n, at):
+    # the scalar loops test their outputs a block at a time (256 quaternions), on every thread's share
+    q = np.ones((n, 4), dtype=dtype)
+    q[at] = big
+    a = xw.Quaternion.from_wxyz(q)
+    with pytest.raises(xw.NonFiniteError, match=rf"batch index \[{at}\]"):
+        a * a
+    q[at] = 1.0
+    b = xw.Quaternion.from_wxyz(q)
+    assert np.isfinite((b * b).wxyz).all()

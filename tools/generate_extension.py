@@ -12,6 +12,10 @@ code, which becomes C twice over:
 Where one side of a select needs assignments of its own that call the C library, they run in a branch, only
 where that side is chosen (:func:`_block`); every value that is used comes from the same operations.
 
+Only loops with enough arithmetic for each number they move are left to the compiler's vectoriser
+(:func:`vectorised`, in ``_ext_vector.c``); the others are compiled scalar (``setup.py``), and test their
+outputs for inf and NaN a block at a time. Neither choice changes an operation, so neither changes a bit.
+
 The C is compiled without floating-point contraction (``-ffp-contract=off``) and without fast-math, so each
 ``+ - * /`` and ``sqrt`` rounds as it does on Python floats and NumPy arrays; ``sin``, ``atan2`` and the
 other functions are the C library's, as Python's ``math`` module calls them.
@@ -232,9 +236,29 @@ def _block(members: list[int], parsed: list[tuple[str, str]], index: dict[str, i
     return out
 
 
+def vectorised(t: Traced) -> bool:
+    """Whether the loop of ``t`` is left to the compiler's vectoriser: where it does at least
+    :data:`VECTOR_WORK` operations for each number it reads or writes, and calls no C library function
+    (which would keep it scalar anyway). Below that, the vector code's de-interleaving of each element's
+    components (a quaternion's four numbers into four registers and back) costs more than the vector
+    arithmetic saves: measured on the batch benchmark, a quaternion product or a 4x4 rigid inverse ran
+    10-30% faster scalar, a rotation of vectors or a 4x4 inverse 30-70% faster vectorised."""
+    if any(_COSTLY.search(line) for line in t.lines):
+        return False
+    streamed = sum(len(c) for c in t.in_names) + len(t.refs)
+    return len(t.lines) >= VECTOR_WORK * streamed
+
+
+VECTOR_WORK = 5.5
+
+
 def loop_source(i: int, t: Traced, ctype: str) -> str:
     """The loop of entry ``i`` over arrays of ``ctype``: an inline body with strides as arguments, and the
-    copies of it that the dispatcher picks (constant strides for the usual patterns, run-time ones else)."""
+    copies of it that the dispatcher picks (constant strides for the usual patterns, run-time ones else).
+
+    A vectorised loop (:func:`vectorised`) tests each element's outputs as it goes. A scalar loop runs in
+    blocks and tests each block's outputs in a second, vectorised loop over them, while they are in the
+    first-level cache: the test's operations then cost a quarter of what they cost per element."""
     suffix = "f64" if ctype == "double" else "f32"
     n_in = len(t.in_names)
     width = len(t.refs)
@@ -243,20 +267,38 @@ def loop_source(i: int, t: Traced, ctype: str) -> str:
     body = [f"const double {c} = (double)p{j}[s{j} * k + {m}];" for j, comps in enumerate(t.in_names) for m, c in enumerate(comps)]
     body += statements(t)
     finite = []
+    vector = vectorised(t)
     for m, (ref, boolean) in enumerate(zip(t.refs, t.flags, strict=True)):
-        body.append(f"const {ctype} o{m} = ({ctype})({c_expr(ref)});")
-        body.append(f"out[{width} * k + {m}] = o{m};")
+        if vector:
+            body.append(f"const {ctype} o{m} = ({ctype})({c_expr(ref)});")
+            body.append(f"out[{width} * k + {m}] = o{m};")
+        else:
+            body.append(f"out[{width} * k + {m}] = ({ctype})({c_expr(ref)});")
         if not boolean and ref[0] in "ta":  # a traced value (a literal is finite)
-            finite.append(f"(o{m} - o{m})")
-    if finite:  # r - r is NaN exactly when r is inf or NaN; a flag of the outputs' type keeps the loop vectorisable
-        body.append(f"const {ctype} nf = {' + '.join(finite)};")
-        body.append("bad = nf != nf ? 1 : bad;")
-    inner = "".join(f"        {s}\n" for s in body)
+            finite.append(m)
     fn = f"body_{i}_{suffix}"
-    src = (
-        f"static XYZW_INLINE int {fn}({params}{ctype} *restrict out, int64_t lo, int64_t hi) {{\n"
-        f"    {ctype} bad = 0;\n    for (int64_t k = lo; k < hi; k++) {{\n{inner}    }}\n    return bad != 0;\n}}\n\n"
-    )
+    head = f"static XYZW_INLINE int {fn}({params}{ctype} *restrict out, int64_t lo, int64_t hi) {{\n    int bad = 0;\n"
+    if vector:  # o - o is NaN exactly when o is inf or NaN; a flag of the outputs' type keeps the loop vectorisable
+        if finite:
+            body += [f"const {ctype} nf = {' + '.join(f'(o{m} - o{m})' for m in finite)};", "bad = nf != nf ? 1 : bad;"]
+        inner = "".join(f"        {s}\n" for s in body)
+        head = head.replace("    int bad = 0;", f"    {ctype} bad = 0;")
+        src = f"{head}    for (int64_t k = lo; k < hi; k++) {{\n{inner}    }}\n    return bad != 0;\n}}\n\n"
+    else:
+        if finite == list(range(width)):  # every output a number: one pass over the block's outputs
+            check = f"        bad |= xyzw_nonfinite_{suffix}(out + {width} * b, {width} * (e - b));\n"
+        elif finite:  # some outputs are flags or literals: only the numbers' columns
+            check = "".join(
+                f"        bad |= xyzw_nonfinite_column_{suffix}(out + {width} * b + {m}, {width}, e - b);\n" for m in finite
+            )
+        else:
+            check = ""
+        inner = "".join(f"            {s}\n" for s in body)
+        src = (
+            f"{head}    for (int64_t b = lo; b < hi; b += XYZW_BLOCK({width})) {{\n"
+            f"        const int64_t e = hi - b > XYZW_BLOCK({width}) ? b + XYZW_BLOCK({width}) : hi;\n"
+            f"        for (int64_t k = b; k < e; k++) {{\n{inner}        }}\n{check}    }}\n    return bad;\n}}\n\n"
+        )
     widths = [len(c) for c in t.in_names]
 
     def call(strides: list[str]) -> str:
@@ -316,6 +358,52 @@ PRELUDE = r"""/* Generated by tools/generate_extension.py from xyzw's kernels: d
 #if !defined(__STDC_VERSION__) || defined(_MSC_VER)
 #define restrict __restrict
 #endif
+#include <string.h>
+#if defined(_OPENMP) || defined(XYZW_OPENMP_SIMD)
+#define XYZW_PRAGMA(x) _Pragma(#x)
+#define XYZW_SIMD_OR(v) XYZW_PRAGMA(omp simd reduction(| : v))
+#else
+#define XYZW_SIMD_OR(v)
+#endif
+
+/* elements a loop computes before it checks their outputs: 1024 numbers (8 KiB of float64) */
+#define XYZW_BLOCK(width) ((int64_t)(1024 / (width) > 0 ? 1024 / (width) : 1))
+
+/* whether any of the n numbers at x is inf or NaN: its exponent bits all set (an integer test, which
+   vectorises without reordering any floating-point operation) */
+static XYZW_INLINE int xyzw_nonfinite_f64(const double *x, int64_t n) {
+    uint64_t any = 0;
+    XYZW_SIMD_OR(any)
+    for (int64_t i = 0; i < n; i++) {
+        uint64_t u;
+        memcpy(&u, x + i, sizeof u);
+        any |= (u & 0x7ff0000000000000u) == 0x7ff0000000000000u;
+    }
+    return any != 0;
+}
+
+static XYZW_INLINE int xyzw_nonfinite_f32(const float *x, int64_t n) {
+    uint32_t any = 0;
+    XYZW_SIMD_OR(any)
+    for (int64_t i = 0; i < n; i++) {
+        uint32_t u;
+        memcpy(&u, x + i, sizeof u);
+        any |= (u & 0x7f800000u) == 0x7f800000u;
+    }
+    return any != 0;
+}
+
+static XYZW_INLINE int xyzw_nonfinite_column_f64(const double *x, int64_t stride, int64_t n) {
+    int any = 0;
+    for (int64_t i = 0; i < n; i++) any |= !isfinite(x[stride * i]);
+    return any;
+}
+
+static XYZW_INLINE int xyzw_nonfinite_column_f32(const float *x, int64_t stride, int64_t n) {
+    int any = 0;
+    for (int64_t i = 0; i < n; i++) any |= !isfinite(x[stride * i]);
+    return any;
+}
 
 typedef int (*xyzw_loop)(void *const *p, const int64_t *st, void *out, int64_t lo, int64_t hi);
 int xyzw_read_args(PyObject *const *args, Py_ssize_t nargs, Py_ssize_t n, double *x);
@@ -384,7 +472,7 @@ def generate(out_dir: Path) -> list[Path]:
     files = catalogue.source_files()
     digest = source_hash(files)
     out_dir.mkdir(parents=True, exist_ok=True)
-    items = list(enumerate(traced))
+    items = [it for it in enumerate(traced) if not vectorised(it[1])]
     paths = []
     # the long kernels spread over the parts, so that they compile in about the same time
     order = sorted(items, key=lambda it: -len(it[1].lines))
@@ -393,6 +481,8 @@ def generate(out_dir: Path) -> list[Path]:
         parts[k % PARTS].append(it)
     for k, part in enumerate(parts):
         paths.append(_write(out_dir / f"_ext_part{k}.c", part_source(sorted(part, key=lambda it: it[0]))))
+    # the loops left to the compiler's vectoriser: the build compiles only this part with it on
+    paths.append(_write(out_dir / "_ext_vector.c", part_source([it for it in enumerate(traced) if vectorised(it[1])])))
     paths.append(_write(out_dir / "_ext_main.c", main_source(traced, files, digest)))
     return paths
 

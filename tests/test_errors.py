@@ -80,3 +80,16 @@ def test_empty_batches_work():
     assert r.shape == (0,)
     assert r.as_matrix().shape == (0, 3, 3)
     assert xw.Transform.from_translation(np.zeros((0, 3))).inverse().shape == (0,)
+
+
+@pytest.mark.parametrize("shape", ["3", (2, 1.5), True, (True, 2), None, 2.0])
+@pytest.mark.parametrize("make", [xw.Rotation.identity, xw.Rotation.random, xw.Transform.identity])
+def test_a_batch_shape_of_anything_but_ints_is_refused_not_converted(make, shape):
+    # '3' and (2, 1.5) used to become (3,) and (2, 1) without a word
+    with pytest.raises(xw.ArgumentTypeError, match=r"`shape` must be an int or a tuple of ints, got"):
+        make(shape)
+
+
+@pytest.mark.parametrize(("shape", "expected"), [(3, (3,)), (np.int64(3), (3,)), ((2, np.int32(3)), (2, 3)), ([2, 3], (2, 3)), ((), ())])
+def test_a_batch_shape_of_python_or_numpy_ints_is_taken(shape, expected):
+    assert xw.Rotation.identity(shape).shape == expected

@@ -7,6 +7,7 @@ Messages name the argument, what was expected and what was found.
 from __future__ import annotations
 
 import math
+import operator
 from typing import Any
 
 import numpy as np
@@ -283,16 +284,26 @@ def broadcast_batch(**shapes: tuple[int, ...]) -> tuple[int, ...]:
 
 
 def shape_tuple(shape: Any, name: str = "shape") -> tuple[int, ...]:
-    """A batch shape given as an int or a tuple of non-negative ints."""
+    """A batch shape given as an int or a tuple of non-negative ints (Python or NumPy integers; not a bool,
+    a float or a string, which would be converted silently)."""
+    wrong = ArgumentTypeError(f"`{name}` must be an int or a tuple of ints, got {shape!r}")
+    if isinstance(shape, (str, bytes, bool, np.bool_)):
+        raise wrong
     if isinstance(shape, (int, np.integer)):
-        shape = (int(shape),)
+        shape = (shape,)
     try:
-        out = tuple(int(s) for s in shape)
+        out = tuple(_shape_entry(s) for s in shape)
     except TypeError:
-        raise ArgumentTypeError(f"`{name}` must be an int or a tuple of ints, got {shape!r}") from None
+        raise wrong from None
     if any(s < 0 for s in out):
         raise ShapeError(f"`{name}` must have non-negative entries, got {out}")
     return out
+
+
+def _shape_entry(s: Any) -> int:
+    if isinstance(s, (bool, np.bool_)):
+        raise TypeError("a bool is not a length")
+    return operator.index(s)
 
 
 def result_dtype(*arrays: Any) -> Any:

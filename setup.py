@@ -41,8 +41,12 @@ class BuildExt(build_ext):
             ext.extra_compile_args = flags
         compile_one = self.compiler.compile
 
-        # (MSVC's vectoriser is left as it is; -fopenmp-simd where the compiler is known to take it)
-        scalar = [] if self.compiler.compiler_type == "msvc" else UNIX_SCALAR_FLAGS if sys.platform.startswith("linux") else UNIX_SCALAR_FLAGS[:1]
+        if self.compiler.compiler_type == "msvc":
+            scalar = []  # MSVC's vectoriser is left as it is
+        elif sys.platform.startswith("linux"):
+            scalar = UNIX_SCALAR_FLAGS
+        else:
+            scalar = UNIX_SCALAR_FLAGS[:1]  # -fopenmp-simd only where the compiler is known to take it
 
         def compile_parallel(sources: list[str], *args: Any, **kwargs: Any) -> list[str]:
             # the generated parts of the one extension compile side by side

@@ -241,8 +241,8 @@ def vectorised(t: Traced) -> bool:
     :data:`VECTOR_WORK` operations for each number it reads or writes, and calls no C library function
     (which would keep it scalar anyway). Below that, the vector code's de-interleaving of each element's
     components (a quaternion's four numbers into four registers and back) costs more than the vector
-    arithmetic saves: measured on the batch benchmark, a quaternion product or a 4x4 rigid inverse ran
-    10-30% faster scalar, a rotation of vectors or a 4x4 inverse 30-70% faster vectorised."""
+    arithmetic saves, as the batch benchmark measured for the quaternion product and the 4x4 rigid
+    inverse; above it, the rotation of vectors and the 4x4 inverse gained from vectorising."""
     if any(_COSTLY.search(line) for line in t.lines):
         return False
     streamed = sum(len(c) for c in t.in_names) + len(t.refs)
@@ -252,13 +252,13 @@ def vectorised(t: Traced) -> bool:
 VECTOR_WORK = 5.5
 
 
-def loop_source(i: int, t: Traced, ctype: str) -> str:
+def loop_source(i: int, t: Traced, ctype: str, vector: bool) -> str:
     """The loop of entry ``i`` over arrays of ``ctype``: an inline body with strides as arguments, and the
     copies of it that the dispatcher picks (constant strides for the usual patterns, run-time ones else).
 
     A vectorised loop (:func:`vectorised`) tests each element's outputs as it goes. A scalar loop runs in
     blocks and tests each block's outputs in a second, vectorised loop over them, while they are in the
-    first-level cache: the test's operations then cost a quarter of what they cost per element."""
+    first-level cache."""
     suffix = "f64" if ctype == "double" else "f32"
     n_in = len(t.in_names)
     width = len(t.refs)
@@ -267,7 +267,6 @@ def loop_source(i: int, t: Traced, ctype: str) -> str:
     body = [f"const double {c} = (double)p{j}[s{j} * k + {m}];" for j, comps in enumerate(t.in_names) for m, c in enumerate(comps)]
     body += statements(t)
     finite = []
-    vector = vectorised(t)
     for m, (ref, boolean) in enumerate(zip(t.refs, t.flags, strict=True)):
         if vector:
             body.append(f"const {ctype} o{m} = ({ctype})({c_expr(ref)});")
@@ -277,12 +276,15 @@ def loop_source(i: int, t: Traced, ctype: str) -> str:
         if not boolean and ref[0] in "ta":  # a traced value (a literal is finite)
             finite.append(m)
     fn = f"body_{i}_{suffix}"
-    head = f"static XYZW_INLINE int {fn}({params}{ctype} *restrict out, int64_t lo, int64_t hi) {{\n    int bad = 0;\n"
-    if vector:  # o - o is NaN exactly when o is inf or NaN; a flag of the outputs' type keeps the loop vectorisable
+    # a vectorised loop's flag has the outputs' type, which keeps it vectorisable; a scalar loop's is an int
+    head = (
+        f"static XYZW_INLINE int {fn}({params}{ctype} *restrict out, int64_t lo, int64_t hi) {{\n"
+        f"    {ctype if vector else 'int'} bad = 0;\n"
+    )
+    if vector:  # o - o is NaN exactly when o is inf or NaN
         if finite:
             body += [f"const {ctype} nf = {' + '.join(f'(o{m} - o{m})' for m in finite)};", "bad = nf != nf ? 1 : bad;"]
         inner = "".join(f"        {s}\n" for s in body)
-        head = head.replace("    int bad = 0;", f"    {ctype} bad = 0;")
         src = f"{head}    for (int64_t k = lo; k < hi; k++) {{\n{inner}    }}\n    return bad != 0;\n}}\n\n"
     else:
         if finite == list(range(width)):  # every output a number: one pass over the block's outputs
@@ -397,11 +399,12 @@ PyObject *xyzw_overflow(int entry);
 """
 
 
-def part_source(items: list[tuple[int, Traced]]) -> str:
+def part_source(items: list[tuple[int, Traced]], vector: bool = False) -> str:
+    """A C file of the entries ``items``, their loops all vectorised or all scalar (:func:`vectorised`)."""
     src = [PRELUDE]
     for i, t in items:
-        src.append(loop_source(i, t, "double"))
-        src.append(loop_source(i, t, "float"))
+        src.append(loop_source(i, t, "double", vector))
+        src.append(loop_source(i, t, "float", vector))
         src.append(scalar_source(i, t))
         loops = []
         for suffix in ("f64", "f32"):
@@ -457,7 +460,8 @@ def generate(out_dir: Path) -> list[Path]:
     files = catalogue.source_files()
     digest = source_hash(files)
     out_dir.mkdir(parents=True, exist_ok=True)
-    items = [it for it in enumerate(traced) if not vectorised(it[1])]
+    vector = [vectorised(t) for t in traced]
+    items = [it for it in enumerate(traced) if not vector[it[0]]]
     paths = []
     # the long kernels spread over the parts, so that they compile in about the same time
     order = sorted(items, key=lambda it: -len(it[1].lines))
@@ -467,7 +471,7 @@ def generate(out_dir: Path) -> list[Path]:
     for k, part in enumerate(parts):
         paths.append(_write(out_dir / f"_ext_part{k}.c", part_source(sorted(part, key=lambda it: it[0]))))
     # the loops left to the compiler's vectoriser: the build compiles only this part with it on
-    paths.append(_write(out_dir / "_ext_vector.c", part_source([it for it in enumerate(traced) if vectorised(it[1])])))
+    paths.append(_write(out_dir / "_ext_vector.c", part_source([it for it in enumerate(traced) if vector[it[0]]], vector=True)))
     paths.append(_write(out_dir / "_ext_main.c", main_source(traced, files, digest)))
     return paths
 

@@ -308,7 +308,7 @@ class Classification:
     ``singular``: rank-deficient; ``projective``: a 4x4 whose last row is not 0 0 0 1.
 
     The flags are read-only; two classifications are equal when every flag is. (A plain class, not a
-    dataclass: ``import dataclasses`` costs a millisecond at every ``import xyzw``.)
+    dataclass, so that ``import xyzw`` need not import ``dataclasses``.)
     """
 
     __slots__ = _FLAGS = (

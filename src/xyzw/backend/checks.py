@@ -286,15 +286,11 @@ def broadcast_batch(**shapes: tuple[int, ...]) -> tuple[int, ...]:
 def shape_tuple(shape: Any, name: str = "shape") -> tuple[int, ...]:
     """A batch shape given as an int or a tuple of non-negative ints (Python or NumPy integers; not a bool,
     a float or a string, which would be converted silently)."""
-    wrong = ArgumentTypeError(f"`{name}` must be an int or a tuple of ints, got {shape!r}")
-    if isinstance(shape, (str, bytes, bool, np.bool_)):
-        raise wrong
-    if isinstance(shape, (int, np.integer)):
-        shape = (shape,)
+    entries: Any = None if isinstance(shape, (str, bytes)) else (shape,) if isinstance(shape, (int, np.integer)) else shape
     try:
-        out = tuple(_shape_entry(s) for s in shape)
+        out = tuple(_shape_entry(s) for s in entries)  # None (a string) is not iterable
     except TypeError:
-        raise wrong from None
+        raise ArgumentTypeError(f"`{name}` must be an int or a tuple of ints, got {shape!r}") from None
     if any(s < 0 for s in out):
         raise ShapeError(f"`{name}` must have non-negative entries, got {out}")
     return out

@@ -252,7 +252,10 @@ def fast_operators(cls: type) -> tuple[str, ...]:
 def _text_signature(name: str, fn: Any) -> str:
     """The docstring of a C method or classmethod over the Python function ``fn``: its signature first, as
     ``inspect.signature`` would read it (annotations left out, the first parameter marked ``$``), then
-    ``fn``'s docstring. Read from the code object: ``inspect.signature`` costs 40 µs a method at import."""
+    ``fn``'s docstring. Read from the code object, which costs a fraction of ``inspect.signature`` at
+    import (``tests/test_fast_methods.py`` pins the two to the same parameters)."""
+    import inspect  # NumPy's import has loaded it already
+
     code = fn.__code__
     names = code.co_varnames
     n, pos_only, kw_only = code.co_argcount, code.co_posonlyargcount, code.co_kwonlyargcount
@@ -270,14 +273,7 @@ def _text_signature(name: str, fn: Any) -> str:
     parts += [a if a not in kw_defaults else f"{a}={kw_defaults[a]!r}" for a in names[n : n + kw_only]]
     if code.co_flags & 0x08:  # CO_VARKEYWORDS
         parts.append("**" + names[star])
-    doc = fn.__doc__
-    return f"{name}(${', '.join(parts)})\n--\n\n{_clean_doc(doc) if doc else ''}"
-
-
-def _clean_doc(doc: str) -> str:
-    import inspect  # NumPy's import has loaded it already
-
-    return inspect.cleandoc(doc)
+    return f"{name}(${', '.join(parts)})\n--\n\n{inspect.cleandoc(fn.__doc__ or '')}"
 
 
 def install_keyed_constructor(cls: type, name: str, table: dict[str, dict[str, Any]], keyword: str) -> None:

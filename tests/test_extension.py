@@ -66,7 +66,9 @@ def _inputs(e, n, rng):
             m = np.tile(np.eye(4), (n, 1, 1))
             m[:, :3, :] = rng.standard_normal((n, 3, 4))
             if "orthogonal" in e.kernel or "similarity" in e.kernel:
-                m[:, :3, :3] = xw.Rotation.from_quat_wxyz(rng.standard_normal((n, 4))).as_matrix() * (2.0 if "similarity" in e.kernel else 1.0)
+                m[:, :3, :3] = xw.Rotation.from_quat_wxyz(rng.standard_normal((n, 4))).as_matrix() * (
+                    2.0 if "similarity" in e.kernel else 1.0
+                )
             a = m.reshape(n, 16)
         else:
             a = rng.standard_normal((n, w))
@@ -437,3 +439,33 @@ def test_a_scalar_loop_finds_an_overflow_in_any_block(dtype, big, n, at):
     q[at] = 1.0
     b = xw.Quaternion.from_wxyz(q)
     assert np.isfinite((b * b).wxyz).all()
+
+
+SPECIAL = np.array([0.0, -0.0, 1e-200, -1e200, 5e-324, 1e-310, np.inf, -np.inf, np.nan, 1.0, -1.0, 0.5, 3.0])
+
+
+@needs_extension
+@pytest.mark.parametrize("e", ENTRIES, ids=IDS)
+def test_every_loop_gives_the_numpy_paths_numbers_for_zero_tiny_huge_and_non_finite_input(e):
+    """The four-lane and the one-at-a-time loops (and every position within a block of each) against the NumPy
+    path on inputs mixed from zeros of both signs, subnormals, huge numbers, infinities and NaN."""
+    if _calls_libm(e):
+        pytest.skip("calls the C library (the bit-for-bit comparison is the NumPy path's own functions)")
+    if e.kernel.endswith(("rotation_check", "kind_measures")):
+        # the measures behind the checks of input: their largest deviation is NaN's with NumPy's maximum and the
+        # other number's with Python's max, which the C takes; they judge checked input, where no NaN arises
+        pytest.skip("a largest deviation through NaN")
+    rng = np.random.default_rng(zlib.crc32(e.kernel.encode()) + 2)
+    arrays, numbers = _inputs(e, 259, rng)
+    for a in arrays:  # a special number in some of each array's rows, at a random component
+        rows = rng.choice(a.shape[0], a.shape[0] // 3, replace=False)
+        a[rows, rng.integers(0, a.shape[1], rows.size)] = rng.choice(SPECIAL, rows.size)
+        a[:8] = 0.0  # whole zero values, where norms are 0/0
+    want = _numpy_path(e, arrays, numbers)
+    for dtype in (np.float64, np.float32):
+        with np.errstate(over="ignore"):  # 1e200 is inf in float32
+            w = want if dtype is np.float64 else _numpy_path(e, [a.astype(np.float32) for a in arrays], numbers).astype(np.float32)
+            got = _loop(e, arrays, numbers, dtype=dtype)
+        np.testing.assert_array_equal(got, w)
+        same = ~np.isnan(w)
+        assert np.array_equal(np.signbit(got[same]), np.signbit(w[same]))

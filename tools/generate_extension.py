@@ -13,8 +13,9 @@ Where one side of a select needs assignments of its own that call the C library,
 where that side is chosen (:func:`_block`); every value that is used comes from the same operations.
 
 Only loops with enough arithmetic for each number they move are left to the compiler's vectoriser
-(:func:`vectorised`, in ``_ext_vector.c``); the others are compiled scalar (``setup.py``), and test their
-outputs for inf and NaN a block at a time. Neither choice changes an operation, so neither changes a bit.
+(:func:`vectorised`, in ``_ext_vector.c``); the others are compiled without it (``setup.py``), test their
+outputs for inf and NaN a block at a time, and run four elements at a time in the lanes of a vector where
+they do enough arithmetic (:mod:`generate_lanes`). No choice changes an operation, so none changes a bit.
 
 The C is compiled without floating-point contraction (``-ffp-contract=off``) and without fast-math, so each
 ``+ - * /`` and ``sqrt`` rounds as it does on Python floats and NumPy arrays; ``sin``, ``atan2`` and the
@@ -35,6 +36,10 @@ from typing import Any
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT / "src"))
+sys.path.insert(0, str(ROOT / "tools"))
+
+from generate_lanes import PRELUDE as LANES_PRELUDE  # noqa: E402
+from generate_lanes import lanes_source, worth_lanes  # noqa: E402
 
 from xyzw.backend.extension import signature, source_hash, source_stamps  # noqa: E402
 from xyzw.backend.trace import Tracer, literal, trace  # noqa: E402
@@ -276,9 +281,10 @@ def loop_source(i: int, t: Traced, ctype: str, vector: bool) -> str:
         if not boolean and ref[0] in "ta":  # a traced value (a literal is finite)
             finite.append(m)
     fn = f"body_{i}_{suffix}"
+    lanes = None if vector or any(_COSTLY.search(line) for line in t.lines) or not worth_lanes(t) else lanes_source(i, t, ctype)
     # a vectorised loop's flag has the outputs' type, which keeps it vectorisable; a scalar loop's is an int
     head = (
-        f"static XYZW_INLINE int {fn}({params}{ctype} *restrict out, int64_t lo, int64_t hi) {{\n"
+        f"static XYZW_INLINE int {fn}({params}{ctype} *restrict out, int64_t lo, int64_t hi{', const int lanes' if lanes else ''}) {{\n"
         f"    {ctype if vector else 'int'} bad = 0;\n"
     )
     if vector:  # o - o is NaN exactly when o is inf or NaN
@@ -290,27 +296,32 @@ def loop_source(i: int, t: Traced, ctype: str, vector: bool) -> str:
         if finite == list(range(width)):  # every output a number: one pass over the block's outputs
             check = f"        bad |= xyzw_nonfinite_{suffix}(out + {width} * b, {width} * (e - b));\n"
         elif finite:  # some outputs are flags or literals: only the numbers' columns
-            check = "".join(
-                f"        bad |= xyzw_nonfinite_column_{suffix}(out + {width} * b + {m}, {width}, e - b);\n" for m in finite
-            )
+            check = "".join(f"        bad |= xyzw_nonfinite_column_{suffix}(out + {width} * b + {m}, {width}, e - b);\n" for m in finite)
         else:
             check = ""
         inner = "".join(f"            {s}\n" for s in body)
+        start = "int64_t k = b;\n" if lanes else ""
+        if lanes:  # four elements at a time where the strides are the usual ones, the rest one at a time
+            args = "".join(f"p{j}, " for j in range(n_in))
+            start += (
+                f"#if XYZW_LANES\n        if (lanes)\n            for (; k + 4 <= e; k += 4) lanes_{i}_{suffix}({args}out, k);\n#endif\n"
+            )
         src = (
-            f"{head}    for (int64_t b = lo; b < hi; b += XYZW_BLOCK({width})) {{\n"
+            f"{lanes or ''}{head}    for (int64_t b = lo; b < hi; b += XYZW_BLOCK({width})) {{\n"
             f"        const int64_t e = hi - b > XYZW_BLOCK({width}) ? b + XYZW_BLOCK({width}) : hi;\n"
-            f"        for (int64_t k = b; k < e; k++) {{\n{inner}        }}\n{check}    }}\n    return bad;\n}}\n\n"
+            + (f"        {start}        for (; k < e; k++) {{\n" if lanes else "        for (int64_t k = b; k < e; k++) {\n")
+            + f"{inner}        }}\n{check}    }}\n    return bad;\n}}\n\n"
         )
     widths = [len(c) for c in t.in_names]
 
-    def call(strides: list[str]) -> str:
+    def call(strides: list[str], usual: bool = False) -> str:
         args = "".join(f"(const {types[j]} *)p[{j}], {strides[j]}, " for j in range(n_in))
-        return f"    return {fn}({args}({ctype} *)out, lo, hi);\n"
+        return f"    return {fn}({args}({ctype} *)out, lo, hi{(', 1' if usual else ', 0') if lanes else ''});\n"
 
     head = "(void *const *p, const int64_t *st, void *out, int64_t lo, int64_t hi)"
     # every array one value per element, every number one for the batch
     usual = [str(widths[j]) if j < t.n_arrays else "0" for j in range(n_in)]
-    src += f"static XYZW_CLONES int loop_{i}_{suffix}_usual{head} {{\n    (void)st;\n{call(usual)}}}\n\n"
+    src += f"static XYZW_CLONES int loop_{i}_{suffix}_usual{head} {{\n    (void)st;\n{call(usual, True)}}}\n\n"
     if t.n_arrays >= 2:  # the first array one value for the batch (one rotation applied to many vectors)
         first = ["0", *usual[1:]]
         src += f"static XYZW_CLONES int loop_{i}_{suffix}_first{head} {{\n    (void)st;\n{call(first)}}}\n\n"
@@ -328,7 +339,7 @@ def scalar_source(i: int, t: Traced) -> str:
     body += "".join(f"    out[{m}] = {c_expr(ref)};\n" for m, ref in enumerate(t.refs))
     flags = "".join("1" if f else "0" for f in t.flags)
     numbers = [f"(out[{m}] - out[{m}])" for m, f in enumerate(t.flags) if not f]
-    check = (f"    if ({' + '.join(numbers)} != 0.0) return xyzw_overflow({i});\n" if t.finite and numbers else "")
+    check = f"    if ({' + '.join(numbers)} != 0.0) return xyzw_overflow({i});\n" if t.finite and numbers else ""
     src = f"void xyzw_compute_{i}(const double *x, double *out) {{\n    (void)x;\n{body}}}\n\n"
     src += (
         f"PyObject *xyzw_scalar_{i}(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {{\n"
@@ -401,7 +412,7 @@ PyObject *xyzw_overflow(int entry);
 
 def part_source(items: list[tuple[int, Traced]], vector: bool = False) -> str:
     """A C file of the entries ``items``, their loops all vectorised or all scalar (:func:`vectorised`)."""
-    src = [PRELUDE]
+    src = [PRELUDE] if vector else [PRELUDE, LANES_PRELUDE]
     for i, t in items:
         src.append(loop_source(i, t, "double", vector))
         src.append(loop_source(i, t, "float", vector))
@@ -425,7 +436,9 @@ def main_source(traced: list[Traced], files: tuple[str, ...], digest: str) -> st
         f"    {{xyzw_loops_{i}, {len(t.in_names)}, {t.n_arrays}, {len(t.refs)}, {{{', '.join(str(len(c)) for c in t.in_names)}}}}}"
         for i, t in enumerate(traced)
     )
-    methods = "".join(f'    {{"scalar_{i}", (PyCFunction)(void (*)(void))xyzw_scalar_{i}, METH_FASTCALL, NULL}},\n' for i in range(len(traced)))
+    methods = "".join(
+        f'    {{"scalar_{i}", (PyCFunction)(void (*)(void))xyzw_scalar_{i}, METH_FASTCALL, NULL}},\n' for i in range(len(traced))
+    )
     max_in = max(len(t.in_names) for t in traced)
     here = Path(__file__).parent
     # the module around the loops, with the value types' C (storage and makers, then fast operations) inside

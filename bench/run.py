@@ -5,10 +5,11 @@
     .venv/bin/python bench/run.py --render bench/results.json --startup bench/startup.json --out docs/performance.md
 
 Runs ``peers_bench.py`` (the peers' adapters) with ``xyzw_plugin.py`` in both
-regimes, then reports per operation: xyzw's time, the fastest peer (numba
-reference loops excluded), their ratio, and each one's multiple of the
+regimes (the batch regime ``--rounds`` times at each N, merged by the bench's
+own ``merge_runs``), then reports per operation: xyzw's time, the fastest peer
+(numba reference loops excluded), their ratio, and each one's multiple of the
 memory-bandwidth floor (bytes read once + written once over the copy
-bandwidth measured in the same run); for the scalar regime, ns per call and
+bandwidth measured in the same runs); for the scalar regime, ns per call and
 the ratio to each peer; and ``listed_ops.py``'s single-value operations (the
 ahead-of-time issue's list, ``T @ p`` and ``T @ v`` among them) against PyGLM.
 """
@@ -24,6 +25,9 @@ import tempfile
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
+sys.path.insert(0, str(HERE))
+from peers_bench import merge_runs  # noqa: E402
+
 XYZW = ("xyzw", "xyzw-numpy")
 SLOW_PEERS = ("scipy", "pytransform3d", "pyrr")
 SCALAR_PEERS = ("scipy", "pyrr", "transforms3d", "pytransform3d", "spatialmath")
@@ -156,16 +160,24 @@ def targets_table(res: dict, startup: dict | None, out: list[str]) -> None:
         listed = [r for r in res["listed"] if not r["op"].startswith("look_at")]
         worst = max(listed, key=lambda r: r["ratio"])
         met_listed = sum(r["ratio"] <= 2.0 for r in listed)
-        out.append(f"| the listed single-value ops vs PyGLM | ≤ 2× each | {met_listed}/{len(listed)} (worst {worst['op']}, {worst['ratio']:.2f}×) |")
+        out.append(
+            f"| the listed single-value ops vs PyGLM | ≤ 2× each | {met_listed}/{len(listed)} (worst {worst['op']}, {worst['ratio']:.2f}×) |"
+        )
         for r in res["listed"]:
             if r["op"].startswith("look_at"):
                 out.append(f"| `look_at` of one camera vs PyGLM | ≤ 5× | {r['ratio']:.2f}× |")
     if glm:
         worst = max(glm, key=lambda x: x[1])
-        out.append(f"| every scalar op of the peers bench vs PyGLM (not a target) | – | {min(x[1] for x in glm):.1f}× to {worst[1]:.1f}× ({worst[0]}) |")
+        out.append(
+            f"| every scalar op of the peers bench vs PyGLM (not a target) | – | {min(x[1] for x in glm):.1f}× to {worst[1]:.1f}× ({worst[0]}) |"
+        )
     if startup:
-        out.append(f"| `import xyzw` (from bytecode, as installed) | ≤ 100 ms | {startup['import_ms']} ms (NumPy {startup['import_numpy_ms']} ms of it) |")
-        out.append(f"| first call of each op in a new process, empty HOME, over its second call | ≤ 5 ms | at most {startup['first_call_extra_ms_max']} ms |")
+        out.append(
+            f"| `import xyzw` (from bytecode, as installed) | ≤ 100 ms | {startup['import_ms']} ms (NumPy {startup['import_numpy_ms']} ms of it) |"
+        )
+        out.append(
+            f"| first call of each op in a new process, empty HOME, over its second call | ≤ 5 ms | at most {startup['first_call_extra_ms_max']} ms |"
+        )
         out.append(
             f"| a script of 8 ops on 10⁶ elements, cold over warm | ≤ 1.2× | {startup['cold_over_warm']}× "
             f"({startup['script_of_8_cold_ms']} ms against {startup['script_of_8_warm_ms']} ms) |"
@@ -182,6 +194,7 @@ def render(res: dict, n: int, startup: dict | None) -> str:
         f"N = {n:,}: {env.get('machine') or platform.processor() or platform.machine()}, {env.get('cpu_count', '?')} cores, "
         f"Python {env.get('python') or platform.python_version()}; single-thread copy bandwidth {res.get('bandwidth_floor_gbs', 0):.1f} GB/s. "
         "Every output is checked against a NumPy reference before it is timed. Absolute times drift between runs; the ratios are the point. "
+        f"Each batch time is the median of {res.get('merged_from', 1)} runs' medians, the runs of the two N alternating. "
         "`xyzw` is the compiled extension built with the package; `xyzw-numpy` the NumPy path that runs without it (`XYZW_PURE=1`).",
         "",
     ]
@@ -200,6 +213,9 @@ def main() -> None:
     ap.add_argument("--n", type=int, default=1_000_000)
     ap.add_argument("--repeats", type=int, default=5)
     ap.add_argument("--second-n", type=int, default=300_000, help="the batch ops again at this N, in the same run (0: not)")
+    ap.add_argument("--rounds", type=int, default=3,
+                    help="batch runs per N; each time is the median of the runs' medians and the floor's bandwidth the "
+                    "median of theirs (peers_bench.merge_runs), as this machine's speed drifts within a run")  # fmt: skip
     ap.add_argument("--results", default=None, help="keep the raw results in this file (bench/results.json makes docs/performance.md)")
     ap.add_argument("--render", default=None, help="no run: make the page from this results file")
     ap.add_argument("--startup", default=None, help="bench/startup_memory.py's report (JSON) to add to the targets")
@@ -210,17 +226,27 @@ def main() -> None:
     else:
         with tempfile.TemporaryDirectory() as d:
             js = Path(d) / "res.json"
-            cmd = [sys.executable, str(HERE / "peers_bench.py"), "--plugin", str(HERE / "xyzw_plugin.py"), "--regime", "all",
-                   "-n", str(a.n), "--repeats", str(a.repeats), "--json", str(js)]  # fmt: skip
-            subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
-            res = json.loads(js.read_text())
-            if a.second_n:
-                cmd = [*cmd[:4], "--regime", "batch", "-n", str(a.second_n), "--repeats", str(a.repeats), "--json", str(js)]
+            bench = [sys.executable, str(HERE / "peers_bench.py"), "--plugin", str(HERE / "xyzw_plugin.py")]
+
+            def one(regime: str, n: int) -> dict:
+                cmd = [*bench, "--regime", regime, "-n", str(n), "--repeats", str(a.repeats), "--json", str(js)]
                 subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
-                res["batch_second"] = json.loads(js.read_text())["batch"]
+                return json.loads(js.read_text())  # type: ignore[no-any-return]
+
+            # the two N alternate, round after round, so that a slow spell of the machine reaches both
+            firsts, seconds = [], []
+            for k in range(a.rounds):
+                firsts.append(one("all" if k == 0 else "batch", a.n))
+                if a.second_n:
+                    seconds.append(one("batch", a.second_n))
+            res = merge_runs(firsts)
+            if seconds:
+                res["batch_second"] = merge_runs(seconds)["batch"]
             subprocess.run([sys.executable, str(HERE / "listed_ops.py"), "--json", str(js)], check=True, stdout=subprocess.DEVNULL)
             res["listed"] = json.loads(js.read_text())
-        res.setdefault("env", {}).update({"machine": platform.processor() or platform.machine(), "python": platform.python_version(), "n": a.n})
+        res.setdefault("env", {}).update(
+            {"machine": platform.processor() or platform.machine(), "python": platform.python_version(), "n": a.n}
+        )
         if a.results:
             Path(a.results).write_text(json.dumps(res, indent=1))
     startup = json.loads(Path(a.startup).read_text()) if a.startup else None

@@ -3,7 +3,7 @@
  * xyzw._ext: for each kernel signature of the catalogue, a loop over a flat batch and a function of one
  * value's floats. run(index, out, threads, *inputs) checks every buffer against the entry's widths before
  * touching memory, then runs the loop with the GIL released, over `threads` threads that claim chunks of
- * the batch from one shared counter. */
+ * the batch: each from a stretch of its own first, then from the others'. */
 #define PY_SSIZE_T_CLEAN
 #include <Python.h>
 #include <stdint.h>
@@ -97,14 +97,20 @@ int xyzw_read_args(PyObject *const *args, Py_ssize_t nargs, Py_ssize_t n, double
     return 0;
 }
 
-/* ---- the threads of one batch: each claims chunks from a shared counter until none is left ---- */
+/* ---- the threads of one batch: the batch is cut into one stretch per thread; each thread claims chunks of
+   its own stretch from that stretch's counter, then helps with the others' (so a thread that is held up
+   leaves its chunks to the rest), and each writes, and first touches, memory of its own ---- */
+#define MAX_THREADS 64
+
 typedef struct {
     xyzw_loop fn;
     void *const *p;
     const int64_t *st;
     void *out;
-    int64_t n, chunk;
-    volatile int64_t *next;
+    int64_t chunk;
+    int threads, first;
+    volatile int64_t *next; /* per stretch: its next element to claim */
+    const int64_t *end;     /* per stretch: where it ends */
     int bad;
 } job_t;
 
@@ -118,10 +124,13 @@ static int64_t claim(volatile int64_t *next, int64_t chunk) {
 
 static void work(job_t *j) {
     int bad = 0;
-    for (;;) {
-        const int64_t lo = claim(j->next, j->chunk);
-        if (lo >= j->n) break;
-        bad |= j->fn(j->p, j->st, j->out, lo, lo + j->chunk < j->n ? lo + j->chunk : j->n);
+    for (int s = 0; s < j->threads; s++) {
+        const int r = (j->first + s) % j->threads;
+        for (;;) {
+            const int64_t lo = claim(&j->next[r], j->chunk);
+            if (lo >= j->end[r]) break;
+            bad |= j->fn(j->p, j->st, j->out, lo, lo + j->chunk < j->end[r] ? lo + j->chunk : j->end[r]);
+        }
     }
     j->bad = bad;
 }
@@ -132,14 +141,17 @@ static DWORD WINAPI worker(LPVOID arg) { work((job_t *)arg); return 0; }
 static void *worker(void *arg) { work((job_t *)arg); return NULL; }
 #endif
 
-#define MAX_THREADS 64
-
 static int run_threads(xyzw_loop fn, void *const *p, const int64_t *st, void *out, int64_t n, int threads) {
     if (threads <= 1 || n < 2) return fn(p, st, out, 0, n);
     if (threads > MAX_THREADS) threads = MAX_THREADS;
-    volatile int64_t next = 0;
+    volatile int64_t next[MAX_THREADS];
+    int64_t end[MAX_THREADS];
     int64_t chunk = n / ((int64_t)threads * 32);
     chunk = chunk < 256 ? 256 : chunk - chunk % 64;
+    for (int t = 0; t < threads; t++) { /* stretches of whole chunks, the last one to n */
+        next[t] = n / threads * t / chunk * chunk;
+        end[t] = t + 1 < threads ? n / threads * (t + 1) / chunk * chunk : n;
+    }
     job_t jobs[MAX_THREADS];
 #if defined(_WIN32)
     HANDLE handles[MAX_THREADS];
@@ -148,7 +160,7 @@ static int run_threads(xyzw_loop fn, void *const *p, const int64_t *st, void *ou
 #endif
     int started[MAX_THREADS];
     for (int t = 0; t < threads; t++) {
-        jobs[t] = (job_t){fn, p, st, out, n, chunk, &next, 0};
+        jobs[t] = (job_t){fn, p, st, out, chunk, threads, t, next, end, 0};
         started[t] = 0;
     }
     for (int t = 1; t < threads; t++) { /* a worker that cannot start leaves its share to the others */

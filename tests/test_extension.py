@@ -441,6 +441,19 @@ def test_a_scalar_loop_finds_an_overflow_in_any_block(dtype, big, n, at):
     assert np.isfinite((b * b).wxyz).all()
 
 
+@needs_extension
+@pytest.mark.parametrize("n", [255, 256 * 37 + 1, 100_003])
+@pytest.mark.parametrize("threads", [2, 3, 7])
+def test_any_number_of_threads_computes_every_element_once(n, threads):
+    # each thread takes chunks of a stretch of its own, then of the others': every element, once, in its place
+    e = next(e for e in ENTRIES if e.kernel.endswith("quat.compose_renormalized"))
+    rng = np.random.default_rng(n)
+    arrays, numbers = _inputs(e, n, rng)
+    out = _loop(e, arrays, numbers, threads=threads)
+    np.testing.assert_array_equal(out, _loop(e, arrays, numbers))
+    np.testing.assert_array_equal(out, _numpy_path(e, arrays, numbers))
+
+
 SPECIAL = np.array([0.0, -0.0, 1e-200, -1e200, 5e-324, 1e-310, np.inf, -np.inf, np.nan, 1.0, -1.0, 0.5, 3.0])
 
 

@@ -9,7 +9,9 @@ carries through the atan2 of Euler angles). The loader refuses what it was not b
 
 import importlib.util
 import os
+import re
 import zlib
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -482,3 +484,17 @@ def test_every_loop_gives_the_numpy_paths_numbers_for_zero_tiny_huge_and_non_fin
         np.testing.assert_array_equal(got, w)
         same = ~np.isnan(w)
         assert np.array_equal(np.signbit(got[same]), np.signbit(w[same]))
+
+
+def test_the_sdist_carries_every_file_the_generator_reads():
+    # the wheel is built from the sdist: a tool module or C template left out of MANIFEST.in breaks that build only
+    root = Path(__file__).resolve().parent.parent
+    tools = root / "tools"
+    if not (tools / "generate_extension.py").exists() or not (root / "MANIFEST.in").exists():
+        pytest.skip("not a source checkout")
+    listed = {w for line in (root / "MANIFEST.in").read_text().splitlines() if line.startswith("include ") for w in line.split()[1:]}
+    text = (tools / "generate_extension.py").read_text()
+    modules = {f"tools/{m}.py" for m in re.findall(r"^from (\w+) import", text, re.M) if (tools / f"{m}.py").exists()}
+    templates = {f"tools/{c}" for c in re.findall(r'"(extension_\w+\.c)"', text)}
+    assert modules and templates
+    assert modules | templates | {"tools/generate_extension.py"} <= listed

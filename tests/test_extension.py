@@ -498,3 +498,19 @@ def test_the_sdist_carries_every_file_the_generator_reads():
     templates = {f"tools/{c}" for c in re.findall(r'"(extension_\w+\.c)"', text)}
     assert modules and templates
     assert modules | templates | {"tools/generate_extension.py"} <= listed
+
+
+@needs_extension
+@pytest.mark.parametrize("n, at", [(1000, 0), (1000, 63), (1000, 64), (1000, 999), (200_000, 150_001)])
+def test_a_loop_with_constant_outputs_finds_an_overflow_in_any_block(n, at):
+    # a rigid transform's inverse has a constant last row: the loop tests whole blocks of outputs all the same
+    m = np.tile(np.eye(4), (n, 1, 1))
+    m[:, :3, :3] = xw.Rotation.from_rotvec([0.0, 0.0, 0.5]).as_matrix()
+    m[:, :3, 3] = 1.0
+    m[at, :3, 3] = 1e308
+    T = xw.Transform.from_matrix(m)
+    assert T.kind is xw.TransformKind.RIGID
+    with pytest.raises(xw.NonFiniteError, match=rf"batch index \[{at}\]"):
+        T @ T
+    m[at, :3, 3] = 1.0
+    assert np.isfinite(np.asarray((xw.Transform.from_matrix(m) @ xw.Transform.from_matrix(m)).matrix)).all()

@@ -300,17 +300,17 @@ def loop_source(i: int, t: Traced, ctype: str, vector: bool) -> str:
         # over the whole block finds what a test of the numbers' columns would, and it vectorises
         check = f"        bad |= xyzw_nonfinite_{suffix}(out + {width} * b, {width} * (e - b));\n" if finite else ""
         inner = "".join(f"            {s}\n" for s in body)
-        start = "int64_t k = b;\n" if lanes else ""
-        if lanes:  # four elements at a time where the strides are the usual ones, the rest one at a time
-            args = "".join(f"p{j}, " for j in range(n_in))
-            start += (
-                f"#if XYZW_LANES\n        if (lanes)\n            for (; k + 4 <= e; k += 4) lanes_{i}_{suffix}({args}out, k);\n#endif\n"
-            )
+        # four elements at a time where the strides are the usual ones, the rest of the block one at a time
+        args = "".join(f"p{j}, " for j in range(n_in))
+        four = (
+            f"#if XYZW_LANES\n        if (lanes)\n            for (; k + 4 <= e; k += 4) lanes_{i}_{suffix}({args}out, k);\n#endif\n"
+            if lanes
+            else ""
+        )
         src = (
             f"{lanes or ''}{head}    for (int64_t b = lo; b < hi; b += XYZW_BLOCK({width})) {{\n"
             f"        const int64_t e = hi - b > XYZW_BLOCK({width}) ? b + XYZW_BLOCK({width}) : hi;\n"
-            + (f"        {start}        for (; k < e; k++) {{\n" if lanes else "        for (int64_t k = b; k < e; k++) {\n")
-            + f"{inner}        }}\n{check}    }}\n    return bad;\n}}\n\n"
+            f"        int64_t k = b;\n{four}        for (; k < e; k++) {{\n{inner}        }}\n{check}    }}\n    return bad;\n}}\n\n"
         )
     widths = [len(c) for c in t.in_names]
 

@@ -8,7 +8,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import xyzw as xw
-from xyzw.types import transform
+from xyzw.types import transform_kind
 
 from .strategies import rotations
 
@@ -99,7 +99,7 @@ def test_one_matrix_has_the_batch_paths_kind_and_floats():
             one, batch = xw.Transform.from_matrix(m), xw.Transform.from_matrix(m[None])
             assert one.kind is batch.kind, (L, t, one.kind, batch.kind)
             assert np.array_equal(one.matrix, batch.matrix[0]) and one._c is not None
-            decided += transform._kind_of_one((*m[:3].ravel().tolist(), 0.0, 0.0, 0.0, 1.0)) is not None
+            decided += transform_kind.kind_of_one((*m[:3].ravel().tolist(), 0.0, 0.0, 0.0, 1.0)) is not None
     assert decided > 2000  # most are decided on the floats (the SVD is the exception, near a limit)
 
 

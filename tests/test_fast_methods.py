@@ -167,10 +167,10 @@ def test_the_results_are_ordinary_values():
 @needs_extension
 @given(triples, st.sampled_from(["ZYX", "XYZ", "ZXZ", "YXY"]), st.sampled_from(["intrinsic", "extrinsic"]))
 def test_one_triple_from_euler_in_c_gives_the_python_paths_bits(angles, seq, frame):
-    from xyzw.types import rotation
+    from xyzw.arrays import rotation_checks
 
     e = np.array(angles)
-    python = xw.Rotation._trusted(rotation.one_triple(rotation.parse_seq(seq)[1], frame).f(*angles))
+    python = xw.Rotation._trusted(rotation_checks.one_triple(rotation_checks.parse_seq(seq)[1], frame).f(*angles))
     xw.Rotation.from_euler(e, seq, frame=frame)  # the first call of a convention finds its maker
     for given_as in (e, list(angles), tuple(angles)):
         _same(xw.Rotation.from_euler(given_as, seq, frame=frame), python)

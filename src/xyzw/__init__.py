@@ -14,7 +14,7 @@ import sys
 from types import ModuleType
 from typing import TYPE_CHECKING, Any, cast
 
-from xyzw.arrays import basis, linalg, vec
+from xyzw.arrays import linalg, vec
 from xyzw.backend.dispatch import set_fused
 from xyzw.errors import (
     ArgumentTypeError,
@@ -29,12 +29,12 @@ from xyzw.errors import (
     SingularMatrixError,
     XyzwError,
 )
-from xyzw.interop import display
 from xyzw.types import euler
 from xyzw.types.euler import Euler, wrap_angle
 from xyzw.types.quaternion import Quaternion
 from xyzw.types.rotation import Rotation
-from xyzw.types.transform import Decomposition, Transform, TransformKind
+from xyzw.types.transform import Decomposition, Transform
+from xyzw.types.transform_kind import TransformKind
 from xyzw.types.vector import Homogeneous, Normal, Point, Vector
 
 if TYPE_CHECKING:
@@ -52,7 +52,8 @@ _LAZY_NAMES = {
 }
 
 # The public modules keep their names (``xyzw.linalg``, ``xyzw.render``, ...) while the code lives in the
-# layer folders: each name is the layer's module itself, not a copy. Apps load on first use.
+# layer folders: each name is the layer's module itself, not a copy. The apps, and the modules that the core
+# types do not import (basis, display, lie, ...), load on first use.
 _PUBLIC_MODULES = {
     "basis": "xyzw.arrays.basis",
     "linalg": "xyzw.arrays.linalg",

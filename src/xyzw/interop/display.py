@@ -29,7 +29,7 @@ def explain(expression: str, latex: bool = False, *, degrees: bool = False, radi
     """What ``xyzw explain`` prints: the composed matrix, its kind, decomposition, inverse and basis
     (``degrees`` and ``radians`` as in :func:`xyzw.expr.parse`)."""
     from xyzw.interop.expr import parse
-    from xyzw.types.transform import TransformKind as K
+    from xyzw.types.transform_kind import TransformKind as K
 
     T = parse(expression, degrees=degrees, radians=radians)
     rules = {

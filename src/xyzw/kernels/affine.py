@@ -208,7 +208,7 @@ def decompose(m: M4) -> tuple[Any, ...]:
 
 @num.nonfinite_ok
 def kind_measures(lin: tuple[Any, ...]) -> tuple[Any, ...]:
-    """What decides the kind of one affine matrix beyond its translation (``xyzw.transform._kind_of_one``),
+    """What decides the kind of one affine matrix beyond its translation (``xyzw.types.transform_kind.kind_of_one``),
     from its row-major linear part L scaled to a largest entry of 1 (as ``xyzw.linalg.classify_array``
     judges it) and the Gram matrix G = LᵀL of the scaled L: (the scale s, ‖s²G − I‖_F, max |s²G − I|,
     det L/s³, the mean m of G's diagonal, ‖G − m·I‖_F, the largest |G_ii − m| and the largest |G_ij|, i ≠ j)."""

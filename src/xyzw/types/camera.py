@@ -40,7 +40,8 @@ from xyzw.kernels import mat as _mat
 from xyzw.kernels import num
 from xyzw.kernels import projection as _proj
 from xyzw.kernels import vec as _vec
-from xyzw.types.transform import Transform, TransformKind
+from xyzw.types.transform import Transform
+from xyzw.types.transform_kind import TransformKind
 from xyzw.types.vector import Point, Vector, single3
 
 FORWARDS = ("-z", "+z")

@@ -23,6 +23,13 @@ from typing import Any
 import numpy as np
 
 from xyzw.arrays import format as _format
+from xyzw.arrays.rotation_checks import (  # noqa: F401 - lock_tolerance, parse_seq and parse_frame are xw.euler's too
+    FRAMES,
+    lock_tolerance,
+    one_triple,
+    parse_frame,
+    parse_seq,
+)
 from xyzw.backend import checks as _checks
 from xyzw.backend.dispatch import call
 from xyzw.backend.pytree import pytree
@@ -32,14 +39,7 @@ from xyzw.kernels import num
 from xyzw.kernels import quat as _q
 from xyzw.kernels import vec as _vec
 from xyzw.types import rotation as _rotation_module
-from xyzw.types.rotation import (  # noqa: F401 - lock_tolerance, parse_seq and parse_frame are xw.euler's too
-    FRAMES,
-    Rotation,
-    lock_tolerance,
-    one_triple,
-    parse_frame,
-    parse_seq,
-)
+from xyzw.types.rotation import Rotation
 
 
 @pytree(leaves=("_arr",), static=("seq", "frame", "_axes", "degrees"))

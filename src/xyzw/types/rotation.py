@@ -15,24 +15,20 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from xyzw.arrays import format as _format
-from xyzw.arrays import linalg
+from xyzw.arrays import rotation_checks as _rc
 from xyzw.backend import checks as _checks
 from xyzw.backend import extension as _x
 from xyzw.backend.dispatch import Traced, apply, apply_array, call, call_checking, call_finite, traced
 from xyzw.backend.pytree import pytree
 from xyzw.backend.values import Lazy, array_repr, finite_floats, packed, readonly, slot_setters, wider
 from xyzw.errors import (
-    ArgumentTypeError,
-    DegenerateInputError,
     FrameMismatchError,
-    NotARotationError,
     NotSubscriptableError,
     ShapeError,
-    format_indices,
 )
 from xyzw.kernels import mat as _mat
-from xyzw.kernels import num
 from xyzw.kernels import quat as _q
+from xyzw.types.rotation_scipy import ScipyMethods
 from xyzw.types.vector import Point, Vector, plain3, single3
 
 if TYPE_CHECKING:
@@ -44,104 +40,8 @@ if TYPE_CHECKING:
 _TO_MATRIX = traced(_q.to_matrix, (4,))
 
 
-def _quat(q: Any, name: str) -> Any:
-    if isinstance(q, (list, tuple)) and len(q) == 4 and all(np.ndim(c) == 0 for c in q):
-        try:
-            q = np.asarray(q, dtype=float)
-        except OverflowError:
-            q = _checks.object_to_float(np.asarray(q, dtype=object), name)
-        except (TypeError, ValueError):
-            pass  # float_array says what it is
-    a = _checks.float_array(q, name, (4,), keep=False, finite=False)
-    if not isinstance(a, np.ndarray):
-        _checks.check_finite(a, name, 1)
-    # a NumPy batch is checked after normalising instead: NaN or inf anywhere in the input makes the
-    # output non-finite, which _normalized tests anyway (one pass over memory instead of two)
-    return a
-
-
-def _normalized(a: Any, name: str, kernel: Any) -> Any:
-    """``kernel`` normalises quaternions; a zero one comes out as NaN (0/0), named here."""
-    try:
-        with np.errstate(all="ignore"):
-            out, clean = call_finite(kernel, a, tol=4 * _checks.eps(getattr(a, "dtype", None)))
-    except ZeroDivisionError:  # a single value runs on Python floats, where 0/0 raises
-        _checks.check_finite(a, name, 1)
-        raise DegenerateInputError(f"Cannot normalize `{name}`: zero norm at batch index [()]") from None
-    if clean is None:  # another library's array: a zero quaternion comes out NaN (0/0)
-        host = _checks.host(out)
-        if host is None:  # lazy: it stays NaN
-            return out
-        clean = _checks.sum_is_finite(host)
-    if not clean:
-        _checks.check_finite(a, name, 1)
-        zero = np.all(_checks.to_numpy(a) == 0, axis=-1)
-        raise DegenerateInputError(f"Cannot normalize `{name}`: zero norm at batch index {format_indices(zero)}")
-    return out
-
-
-def default_atol(a: Any) -> float:
-    """The default angle tolerance of comparisons: 1e-8 rad (float64), 3e-4 rad (float32)."""
-    return 3e-4 if _checks.is_float32(a) else 1e-8
-
-
-_AXES = {"X": 0, "Y": 1, "Z": 2}
-FRAMES = ("intrinsic", "extrinsic")
-_PARSED: dict[str, tuple[str, tuple[int, int, int]]] = {}  # valid sequences as given (at most 12 sequences x 8 letter cases)
-
-
-def parse_seq(seq: Any) -> tuple[str, tuple[int, int, int]]:
-    """A validated, upper-cased sequence and its axis indices."""
-    known = _PARSED.get(seq) if type(seq) is str else None
-    if known is not None:
-        return known
-    if not isinstance(seq, str):
-        raise TypeError(f"`seq` must be a string such as 'XYZ' or 'ZYZ', got {type(seq).__name__}")
-    s = seq.upper()
-    if len(s) != 3 or any(c not in _AXES for c in s):
-        raise ValueError(f"Expected `seq` to be 3 axes from 'x', 'y', 'z' (any case), got {seq!r}")
-    if s[0] == s[1] or s[1] == s[2]:
-        raise ValueError(f"Expected consecutive axes of `seq` to be different, got {seq!r}")
-    parsed = _PARSED[seq] = s, (_AXES[s[0]], _AXES[s[1]], _AXES[s[2]])
-    return parsed
-
-
-def parse_frame(frame: Any) -> str:
-    if frame not in FRAMES:
-        raise ValueError(f"`frame` must be 'intrinsic' (body axes) or 'extrinsic' (fixed axes), got {frame!r}")
-    return str(frame)
-
-
-# Five float32 ulps of π/2: lock data sits up to three away, and every ulp of band costs 2·eps in rotation error.
-_LOCK_FLOAT32 = 5 * 2.0**-23
-
-
-def lock_tolerance(dtype: Any) -> float:
-    """How close the middle angle must be to its singular value to count as gimbal lock.
-
-    5e-15 rad in float64 and 5·eps(float32) = 5.96e-7 rad in float32. Data
-    meant to be at a lock computes to within 1.4e-15 rad (float64) and 3.6e-7
-    rad (float32: three float32 ulps of π/2) of its singular value, so it is
-    always caught, and the rule "third angle = 0" costs at most twice the band
-    in rotation error: 1e-14 rad in float64, 1.2e-6 in float32.
-    """
-    return _LOCK_FLOAT32 if "float32" in str(dtype) else 5e-15
-
-
-_TO_QUAT: dict[tuple[tuple[int, int, int], str], Traced] = {}
-
-
 _EULER_ONE: dict[tuple[str, str], Traced] = {}  # (seq, frame) as given, once valid -> one triple's function
 _EULER_MAKE: dict[str, dict[str, Any]] = {}  # frame, then seq, as given, once valid -> the maker that from_euler's C classmethod runs
-
-
-def one_triple(axes: tuple[int, int, int], frame: str) -> Traced:
-    """The unit quaternion of one triple of floats, ``one_triple(axes, frame).f(a0, a1, a2)``: the kernel
-    traced into one function of them (the extension's, where it is built)."""
-    t = _TO_QUAT.get((axes, frame))
-    if t is None:
-        t = _TO_QUAT[(axes, frame)] = traced(_q.from_euler_angles, (3,), {"axes": axes, "intrinsic": frame == "intrinsic"})
-    return t
 
 
 # Conversions to the types above this one (Transform, Euler, Quaternion) are registered by those modules when
@@ -150,7 +50,7 @@ _ABOVE: dict[str, Any] = {}
 
 
 @pytree(leaves=("wxyz",), static=("to", "frm"))
-class Rotation(Lazy):
+class Rotation(Lazy, ScipyMethods):
     """A batch of rotations stored as unit quaternions in ``wxyz`` order.
 
     Invariants: ``wxyz.shape == (*shape, 4)``; ‖wxyz‖ = 1 to 8·eps(dtype).
@@ -237,8 +137,8 @@ class Rotation(Lazy):
         c = finite_floats(wxyz, 4)
         if c is not None and any(c):  # one finite, non-zero quaternion: the kernel on its floats
             return cls._trusted(_NORMALIZE_ONE.f(*c, _EPS4))
-        a = _quat(wxyz, "wxyz")
-        return cls._trusted(_normalized(a, "wxyz", _q.normalize_rotation))
+        a = _rc.quaternion_array(wxyz, "wxyz")
+        return cls._trusted(_rc.normalized(a, "wxyz", _q.normalize_rotation))
 
     @classmethod
     def from_quat_xyzw(cls, xyzw: Any) -> Rotation:
@@ -246,8 +146,8 @@ class Rotation(Lazy):
         c = finite_floats(xyzw, 4)
         if c is not None and any(c):
             return cls._trusted(_NORMALIZE_ONE.f(c[3], c[0], c[1], c[2], _EPS4))
-        a = _quat(xyzw, "xyzw")
-        return cls._trusted(_normalized(a, "xyzw", _q.normalize_rotation_xyzw))
+        a = _rc.quaternion_array(xyzw, "xyzw")
+        return cls._trusted(_rc.normalized(a, "xyzw", _q.normalize_rotation_xyzw))
 
     @classmethod
     def from_quaternion(cls, q: Quaternion) -> Rotation:
@@ -278,33 +178,21 @@ class Rotation(Lazy):
                 return np.asarray(cls.from_matrix(b, orthonormalize=orthonormalize, atol=atol).wxyz)
 
             return cls._trusted(map_matrices(a, per_chunk, (4,)))
-        if not isinstance(a, np.ndarray):
-            return cls._trusted(_from_foreign_matrix(a, orthonormalize, atol))
-        if a.size > 9:
+        if isinstance(a, np.ndarray) and a.size > 9:
             # one pass validates and converts the common case, a rotation to 16 eps; anything else (creep to
-            # project, a matrix to refuse, non-finite entries) comes out NaN and takes the path below
+            # project, a matrix to refuse, non-finite entries) comes out NaN and takes the checked path
             q, clean = call_finite(_q.from_matrix_checked, a, tol=16 * _checks.eps(a.dtype), matrix=(True,))
             if clean:
                 return cls._trusted(q)
-        _checks.check_finite(a, "matrix", 2)
-        host = a.astype(np.float64, copy=False)
-        d, err = linalg.rotation_measures(host)  # huge entries measure as inf and are refused below
-        _refuse_non_rotations(d, err, linalg._default_atol(a) if atol is None else float(atol), orthonormalize)
-        creep = err > 16 * _checks.eps(a.dtype)
-        if np.any(creep):
-            # nearest rotation by SVD (polar factor), for the elements that need it
-            host = host.copy()
-            u, _, vt = np.linalg.svd(host[creep])
-            r = u @ vt
-            host = host.copy()
-            host[creep] = r
-        return cls._trusted(call(_q.from_matrix, host.astype(a.dtype, copy=False), matrix=(True,)))
+        from xyzw.arrays import rotation_matrix
+
+        return cls._trusted(rotation_matrix.quaternions(a, orthonormalize, atol))
 
     @classmethod
     def from_axis_angle(cls, axis: Any, angle: Any) -> Rotation:
         """The rotation by ``angle`` (radians, right-handed) about ``axis`` (normalised; zero raises)."""
         ax = plain3(axis, "axis")
-        _nonzero(ax, "`axis` must be non-zero (zero at batch index {})")
+        _rc.refuse_zero(ax, "`axis` must be non-zero (zero at batch index {})")
         th = _checks.float_array(angle, "angle")
         _checks.broadcast_batch(axis=tuple(ax.shape[:-1]), angle=tuple(th.shape))
         tt = float(th) if isinstance(th, np.ndarray) and th.ndim == 0 else th
@@ -324,48 +212,6 @@ class Rotation(Lazy):
         v = plain3(rotvec, "rotvec")
         return cls._trusted(call(_q.from_rotvec, v))
 
-    @classmethod
-    def align_vectors(cls, a: Any, b: Any, weights: Any = None, *, return_sensitivity: bool = False) -> tuple[Any, ...]:
-        """Wahba's problem: ``(R, rssd)``, or ``(R, rssd, sensitivity)``, with a ≈ R b for pairs ``(N, 3)``.
-
-        ``weights`` ``(N,)`` (non-negative; one +inf makes that pair exact); one pair gives the shortest
-        arc. Kabsch's SVD with the reflection fixed; rssd and sensitivity as scipy defines them
-        (:mod:`xyzw.arrays.alignment`). Collinear vectors, zero weights or zero vectors raise
-        :class:`~xyzw.errors.DegenerateInputError`."""
-        from xyzw.arrays import alignment
-
-        out = alignment.align_vectors(a, b, weights, return_sensitivity=return_sensitivity)
-        return (cls._trusted(readonly(out[0])), *out[1:])
-
-    @classmethod
-    def from_davenport(cls, axes: Any, angles: Any, *, frame: str, degrees: bool = False) -> Rotation:
-        """Rotations about three (or fewer) axes ``(..., k, 3)``, consecutive ones orthogonal, by ``angles``
-        ``(..., k)``: intrinsic R = R₁(a₁) R₂(a₂) R₃(a₃), extrinsic R = R₃(a₃) R₂(a₂) R₁(a₁). A batch of axis
-        sets broadcasts with the angles' batch; float32 angles give float32 rotations."""
-        from xyzw.arrays import davenport
-
-        f = parse_frame(frame)
-        ang = _checks.float_array(angles, "angles", keep=False)
-        ang = ang * (np.pi / 180.0) if degrees else ang
-        return cls._trusted(readonly(np.asarray(davenport.from_davenport(axes, ang, f == "intrinsic"))))
-
-    def as_davenport(self, axes: Any, *, frame: str, degrees: bool = False) -> Any:
-        """The Davenport angles ``(..., 3)`` about ``axes`` ``(..., 3, 3)`` (see :meth:`from_davenport`; a batch
-        of axis sets broadcasts with the rotations' batch); at gimbal lock the third is 0."""
-        from xyzw.arrays import davenport
-
-        f = parse_frame(frame)
-        out = davenport.as_davenport(self.wxyz, axes, f == "intrinsic")
-        return readonly(out * (180.0 / np.pi) if degrees else out)
-
-    @classmethod
-    def create_group(cls, name: str, axis: str = "Z") -> Rotation:
-        """The rotation group ``"I"`` (icosahedral, 60), ``"O"`` (octahedral, 24), ``"T"`` (tetrahedral, 12),
-        ``"Cn"`` (cyclic, about ``axis``) or ``"Dn"`` (dihedral), as a 1-d batch in scipy's order."""
-        from xyzw.arrays import groups
-
-        return cls.from_quat_xyzw(groups.group_xyzw(name, axis))
-
     def reduce(self, left: Rotation | None = None, right: Rotation | None = None, *, return_indices: bool = False) -> Any:
         """q = l @ self @ r with l from ``left`` and r from ``right`` (groups; None: the identity) chosen so
         that q turns the least; with ``return_indices``, also the indices of l and r (None for a missing side)."""
@@ -380,15 +226,6 @@ class Rotation(Lazy):
             return out
         shape = self.shape
         return out, (None if left is None else li.reshape(shape)), (None if right is None else ri.reshape(shape))
-
-    @classmethod
-    def from_mrp(cls, mrp: Any) -> Rotation:
-        """From modified Rodrigues parameters p = n̂ tan(θ/4) ``(..., 3)``: q = [1 − ‖p‖², 2p]/(1 + ‖p‖²)."""
-        return cls._trusted(call(_q.from_mrp, plain3(mrp, "mrp")))
-
-    def as_mrp(self) -> Any:
-        """The shortest modified Rodrigues parameters ``(..., 3)`` (‖p‖ ≤ 1): p = v/(1 + w) for w ≥ 0."""
-        return call(_q.to_mrp, self.wxyz)
 
     @classmethod
     def concatenate(cls, rotations: Any) -> Rotation:
@@ -424,14 +261,15 @@ class Rotation(Lazy):
                 if s - s == 0.0:  # finite (an inf or NaN, or an overflowing sum, takes the checks below)
                     return cls._trusted(one.f(*c))
         if type(seq) is str and len(seq) in (1, 2):
-            return _short_euler(cls, angles, seq, frame, degrees)
+            short, full = _rc.padded_euler(angles, seq)
+            return cls.from_euler(short, full, frame=frame, degrees=degrees)
         if degrees is not False:
             return _ABOVE["euler"](angles, seq, frame=frame, degrees=degrees).to_rotation()  # type: ignore[no-any-return]
-        axes = parse_seq(seq)[1]
-        f = parse_frame(frame)
+        axes = _rc.parse_seq(seq)[1]
+        f = _rc.parse_frame(frame)
         c = finite_floats(angles, 3)
         if c is not None:  # one triple: its floats through the kernel, no array made
-            one = one_triple(axes, f)
+            one = _rc.one_triple(axes, f)
             if type(seq) is str and type(frame) is str:
                 _EULER_ONE[(seq, frame)] = one
                 make = _x.kernel_maker(_q.from_euler_angles, (3,), Rotation, {"to": None, "frm": None}, static=one.sig[2])
@@ -453,7 +291,7 @@ class Rotation(Lazy):
         """
         va, vb = plain3(a, "a"), plain3(b, "b")
         for v, n in ((va, "a"), (vb, "b")):
-            _nonzero(v, f"Cannot align zero-length vector `{n}` (batch index {{}})")
+            _rc.refuse_zero(v, f"Cannot align zero-length vector `{n}` (batch index {{}})")
         _checks.broadcast_batch(a=tuple(va.shape[:-1]), b=tuple(vb.shape[:-1]))
         tol = 8 * _checks.eps(wider(va, vb).dtype)
         return cls._trusted(call(_q.from_two_vectors, va, vb, tol=tol))
@@ -546,27 +384,6 @@ class Rotation(Lazy):
         if not isinstance(other, Rotation):
             raise TypeError(f"`other` of Rotation.minus must be a Rotation, got {type(other).__name__}")
         return (other.inverse() @ self).log()
-
-    @classmethod
-    def from_scipy(cls, rotation: Any) -> Rotation:
-        """From a ``scipy.spatial.transform.Rotation`` (its quaternions, scalar-last, reordered to wxyz; its
-        batch shape kept). scipy is imported only here."""
-        try:
-            from scipy.spatial.transform import Rotation as ScipyRotation  # type: ignore[import-untyped]
-        except ImportError:
-            raise ImportError("Rotation.from_scipy needs scipy: pip install scipy") from None
-        if not isinstance(rotation, ScipyRotation):
-            raise TypeError(f"`rotation` must be a scipy.spatial.transform.Rotation, got {type(rotation).__name__}")
-        return cls.from_quat_xyzw(np.asarray(rotation.as_quat(canonical=False), dtype=np.float64))
-
-    def to_scipy(self) -> Any:
-        """The same rotations as a ``scipy.spatial.transform.Rotation`` (scalar-last quaternions; a batch of
-        shape ``()`` is scipy's single rotation). scipy is imported only here."""
-        try:
-            from scipy.spatial.transform import Rotation as ScipyRotation  # type: ignore[import-untyped]
-        except ImportError:
-            raise ImportError("Rotation.to_scipy needs scipy: pip install scipy") from None
-        return ScipyRotation.from_quat(np.asarray(_checks.to_numpy(self.as_quat_xyzw()), dtype=np.float64))
 
     def as_euler(self, seq: str, *, frame: str, degrees: bool = False) -> Euler:
         """Euler angles in canonical ranges (see :meth:`xyzw.Euler.from_rotation`); ``degrees=True`` gives an
@@ -687,7 +504,7 @@ class Rotation(Lazy):
 
     def power(self, t: Any) -> Rotation:
         """R^t: the fraction t of the rotation along the shortest arc (t may be negative or > 1)."""
-        tt = _t(t)
+        tt = _rc.t_value(t)
         return Rotation._trusted(call(_q.power_rotation, self.wxyz, t=tt))
 
     def __pow__(self, t: Any) -> Rotation:
@@ -703,7 +520,7 @@ class Rotation(Lazy):
             raise TypeError(f"`other` of Rotation.slerp must be a Rotation, got {type(other).__name__}")
         if type(t) is float and _SLERP_MAKE is not None and (r := _SLERP_MAKE(self, other, t)) is not None:
             return r  # type: ignore[no-any-return]  # two single rotations, in one C call
-        tt = _t(t)
+        tt = _rc.t_value(t)
         c, d = self._c, other._c
         if c is not None and d is not None and type(tt) is float:  # two single rotations: the traced kernel
             return Rotation._trusted(_SLERP_ONE.f(*c, *d, tt))
@@ -712,7 +529,7 @@ class Rotation(Lazy):
 
     def nlerp(self, other: Rotation, t: Any) -> Rotation:
         """Normalised linear interpolation of the quaternions on the shorter arc (not constant speed)."""
-        tt = _t(t)
+        tt = _rc.t_value(t)
         return Rotation._trusted(apply(_q.nlerp, self, other, t=tt))
 
     @staticmethod
@@ -733,43 +550,13 @@ class Rotation(Lazy):
         tt = _checks.float_array(t, "t")
         return start.slerp(end, tt).slerp(s1.slerp(s2, tt), 2 * tt * (1 - tt))
 
-    def mean(self, weights: Any = None, *, axis: Any = None) -> Rotation:
-        """The chordal L2 mean (Markley): the eigenvector of Σ wᵢ qᵢ qᵢᵀ with the largest eigenvalue.
-
-        ``R.mean()`` averages the whole batch; ``axis`` (an int or a tuple) averages over those batch axes
-        only, as NumPy's reductions do; ``weights`` (non-negative) has the batch shape. ``Rotation.mean(rs)``
-        is the same call.
-        """
-        a = self.wxyz
-        if _checks.is_dask(a):  # the mean is one value: reduce, then finish on the host
-            a = np.asarray(a.compute())
-        batch = tuple(a.shape[:-1])
-        if axis is not None:
-            axes = _axes_of(axis, len(batch))
-            keep = [i for i in range(len(batch)) if i not in axes]
-            order = [*keep, *axes, len(batch)]
-            xp = num.namespace(a)
-            moved = xp.permute_dims(a, tuple(order)) if xp is not np else np.transpose(a, order)
-            groups = tuple(batch[i] for i in keep)
-            q = xp.reshape(moved, (*groups, -1, 4))
-            w = None
-            if weights is not None:
-                wa = _checks.float_array(weights, "weights")
-                if tuple(wa.shape) != batch:
-                    raise ShapeError(f"Expected `weights` to have the batch shape {batch}, got {tuple(wa.shape)}")
-                w = xp.reshape(np.transpose(wa, order[:-1]) if xp is np else xp.permute_dims(wa, tuple(order[:-1])), (*groups, -1))
-            return Rotation._trusted(_mean_groups(q, w))
-        if isinstance(a, np.ndarray):  # NumPy float32 computes in float64, as everywhere
-            return Rotation._trusted(_mean(a.astype(np.float64), weights).astype(a.dtype))
-        return Rotation._trusted(_mean(a, weights))
-
     def canonical(self) -> Rotation:
         """±q with w ≥ 0 (ties: first non-zero of x, y, z positive)."""
         return Rotation._trusted(apply(_q.canonical, self), self.to, self.frm)
 
     def isclose(self, other: Rotation, atol: float | None = None) -> Any:
         """Per element: the angle between the rotations ≤ ``atol`` (q ≡ −q)."""
-        tol = default_atol(self.wxyz) if atol is None else float(atol)
+        tol = _rc.default_atol(self.wxyz) if atol is None else float(atol)
         ang = self.angle_to(other)
         return readonly(np.asarray(ang <= tol)) if isinstance(ang, np.ndarray) else ang <= tol
 
@@ -786,134 +573,9 @@ _set_to, _set_frm, _set_floats = slot_setters(Rotation, "to", "frm", "_c")
 _MAKE_ONE = _x.value_maker(Rotation, ("_c", "to", "frm"))  # one rotation from its floats, in C (None: not built)
 
 
-def _nonzero(v: Any, message: str) -> None:
-    """Raise DegenerateInputError (``message`` formatted with the indices) where a vector is zero."""
-    h = _checks.host(v)
-    if h is None:  # lazy: a zero vector comes out NaN (0/0)
-        return
-    z = np.all(h == 0, axis=-1)
-    if np.any(z):
-        raise DegenerateInputError(message.format(format_indices(z)))
-
-
 def _host_quats(r: Rotation | None) -> Any:
     """The quaternions of ``r`` as a float64 NumPy ``(n, 4)`` array (None stays None)."""
     return None if r is None else np.asarray(_checks.to_numpy(r.wxyz), dtype=np.float64).reshape(-1, 4)
-
-
-def _short_euler(cls: Any, angles: Any, seq: str, frame: str, degrees: bool) -> Rotation:
-    """One or two axes: padded to a proper three-axis sequence whose missing angles are 0."""
-    s = seq.upper()
-    if any(c not in _AXES for c in s) or (len(s) == 2 and s[0] == s[1]):
-        raise ValueError(f"Expected `seq` of 1 to 3 axes from 'x', 'y', 'z', consecutive ones different, got {seq!r}")
-    a = _checks.float_array(angles, "angles", keep=False)
-    if len(s) == 1 and a.ndim == 0:  # one angle about one axis; otherwise the last axis holds the angles
-        a = a[..., None]
-    if a.ndim == 0 or a.shape[-1] != len(s):
-        raise ShapeError(f"Expected last dimension of `angles` to be {len(s)} for seq {seq!r} (shape (..., {len(s)})), got shape {tuple(a.shape)}")
-    other = "XYZ"[(_AXES[s[0]] + 1) % 3]
-    full = s + s[0] if len(s) == 2 else s + other + s
-    zeros = np.zeros((*a.shape[:-1], 3 - len(s)), dtype=a.dtype)
-    return cls.from_euler(np.concatenate([a, zeros], axis=-1), full, frame=frame, degrees=degrees)  # type: ignore[no-any-return]
-
-
-def _axes_of(axis: Any, ndim: int) -> tuple[int, ...]:
-    ok = isinstance(axis, (int, np.integer)) or (isinstance(axis, tuple) and all(isinstance(a, (int, np.integer)) for a in axis))
-    if not ok or isinstance(axis, bool):
-        raise ArgumentTypeError(f"`axis` must be None, int, or tuple of ints, got {axis!r}")
-    axes = (axis,) if isinstance(axis, (int, np.integer)) else tuple(axis)
-    out = []
-    for ax in axes:
-        if not isinstance(ax, (int, np.integer)) or not -ndim <= ax < ndim:
-            raise ShapeError(f"`axis`: axis {axis!r} is out of bounds for a batch of {ndim} axes")
-        out.append(int(ax) % ndim)
-    return tuple(sorted(set(out)))  # an axis named twice (0 and -1 of one axis) is reduced once, as in scipy
-
-
-def _mean_groups(q: Any, w: Any) -> Any:
-    """Markley's mean of each group ``q[..., :, :]`` (``(..., n, 4)``), weights ``(..., n)`` or None."""
-    if q.shape[-2] == 0:
-        raise DegenerateInputError("Mean of an empty rotation set is undefined: `rotations` holds none")
-    xp = num.namespace(q)
-    host = isinstance(q, np.ndarray)
-    qq = q.astype(np.float64) if host else q
-    if w is not None:
-        hw = _checks.host(w)
-        if hw is not None and (np.any(hw < 0) or not np.all(np.any(hw > 0, axis=-1))):
-            raise DegenerateInputError("`weights` must be non-negative with a positive sum in each group")
-        qw = qq * (w.astype(np.float64) if host else w)[..., None]
-    else:
-        qw = qq
-    mtx = xp.matmul(xp.matrix_transpose(qw) if not host else np.swapaxes(qw, -1, -2), qq)
-    _, vecs = xp.linalg.eigh(mtx)
-    top = vecs[..., :, -1]
-    top = top * xp.where(top[..., :1] < 0, -1.0, 1.0)
-    out = call(_q.normalize, top)
-    return out.astype(q.dtype) if host else out
-
-
-def _mean(a: Any, weights: Any) -> Any:
-    """Markley's mean in the array's own namespace (eigh is differentiable where the top eigenvalue is simple)."""
-    xp = num.namespace(a)
-    q = xp.reshape(a, (-1, 4))
-    n = q.shape[0]
-    if n == 0:
-        raise DegenerateInputError("Mean of an empty rotation set is undefined: `rotations` holds none")
-    if weights is None:
-        w = xp.ones((n,), dtype=a.dtype)
-    else:
-        w = xp.reshape(_checks.float_array(weights, "weights"), (-1,))
-        if w.shape[0] != n:
-            raise ShapeError(f"Expected `weights` to have {n} entries (one per rotation), got {w.shape[0]}")
-        hw = _checks.host(w)
-        if hw is not None and (np.any(hw < 0) or not np.any(hw > 0)):
-            raise DegenerateInputError("`weights` must be non-negative with a positive sum")
-        w = w if w.dtype == a.dtype else (w.astype(a.dtype) if xp is np else xp.astype(w, a.dtype))
-    mtx = xp.matmul((q * w[:, None]).T, q)
-    _, vecs = xp.linalg.eigh(mtx)
-    top = vecs[:, -1]
-    return call(_q.normalize, top * xp.where(top[0] < 0, -1.0, 1.0))
-
-
-def _refuse_non_rotations(d: Any, err: Any, tol: float, orthonormalize: bool) -> None:
-    """NotARotationError where det ≤ 0, or (unless ``orthonormalize``) where max |RᵀR − I| > ``tol`` (host arrays)."""
-    nonpos = ~(d > 0)
-    if np.any(nonpos):
-        i = tuple(np.argwhere(np.atleast_1d(nonpos))[0]) if nonpos.ndim else ()
-        raise NotARotationError(
-            f"Non-positive determinant (left-handed or null coordinate frame) in rotation matrix `matrix` "
-            f"at batch index {format_indices(nonpos)}: det={float(np.asarray(d)[i]):.6g}"
-        )
-    far = err > tol
-    if np.any(far) and not orthonormalize:
-        i = tuple(np.argwhere(np.atleast_1d(far))[0]) if far.ndim else ()
-        raise NotARotationError(
-            f"`matrix` is not a rotation at batch index {format_indices(far)}: max |RᵀR − I| = "
-            f"{float(np.asarray(err)[i]):.2e} > tol {tol:.0e}, det = {float(np.asarray(d)[i]):.6g}. "
-            "Pass orthonormalize=True to project onto the nearest rotation, or remove scale first "
-            "(Transform.decompose)."
-        )
-
-
-def _from_foreign_matrix(a: Any, orthonormalize: bool, atol: float | None) -> Any:
-    """Rotation.from_matrix for arrays other than NumPy, in their namespace.
-
-    Matrices within tolerance are projected onto SO(3) by Newton's iteration for the
-    polar factor, X ← (X + X⁻ᵀ)/2, which an exact rotation leaves unchanged (so its
-    gradient is exact too) and which reaches working precision in three steps from
-    the tolerance; ``orthonormalize=True`` runs it with Higham's scaling, to the
-    polar factor of any matrix of positive determinant. Eager arrays raise as NumPy
-    does; on lazy arrays the rejected elements come out NaN.
-    """
-    d, err = linalg.rotation_measures(a)
-    tol = linalg._default_atol(a) if atol is None else float(atol)
-    bad = ~(d > 0) if orthonormalize else ~(d > 0) | (err > tol)
-    hb = _checks.host(bad)
-    if hb is not None:
-        _refuse_non_rotations(_checks.to_numpy(d), _checks.to_numpy(err), tol, orthonormalize)
-    m = linalg._polar(a, steps=10 if orthonormalize else 3, scaled=orthonormalize)
-    q = call(_q.from_matrix, m, matrix=(True,))
-    return q if hb is not None else _checks.poison(q, bad, 1)
 
 
 # single values: the kernels as functions of their floats (the extension's, where it is built)
@@ -926,14 +588,6 @@ _SLERP_ONE = traced(_q.slerp, (4, 4), dyn=("t",))
 _SLERP_MAKE = _x.kernel_maker(_q.slerp, (4, 4), Rotation, {"to": None, "frm": None}, dyn=("t",), takes=(Rotation,))
 _ROTATE_ONE = traced(_q.rotate, (4, 3))
 
-
-def _t(t: Any) -> Any:
-    if type(t) is float and t - t == 0.0:
-        return t
-    a = _checks.float_array(t, "t")
-    if isinstance(a, np.ndarray) and a.ndim == 0:
-        return float(a)
-    return a
 
 # the common operations on one value in C (the extension's, where it is built), the Python methods otherwise
 _x.install_keyed_constructor(Rotation, "from_euler", _EULER_MAKE, "frame")  # from_euler(angles, seq, frame=...) of one triple

@@ -16,13 +16,12 @@ Vector([0., 1., 0.])
 
 from __future__ import annotations
 
-import enum
 from typing import Any, NamedTuple
 
 import numpy as np
 
+from xyzw.arrays import affine_input, linalg
 from xyzw.arrays import format as _format
-from xyzw.arrays import linalg
 from xyzw.backend import checks as _checks
 from xyzw.backend import extension as _x
 from xyzw.backend import lift as _lift
@@ -35,122 +34,23 @@ from xyzw.errors import (
     NotSubscriptableError,
     ShapeError,
     SingularMatrixError,
-    XyzwError,
     format_indices,
 )
 from xyzw.kernels import affine as _aff
-from xyzw.kernels import lie as _lie
 from xyzw.kernels import num
 from xyzw.types import rotation as _rotation_module
 from xyzw.types.rotation import Rotation
+from xyzw.types.transform_kind import (
+    ROTATION_KINDS,
+    K,
+    TransformKind,
+    compose_kind,
+    composed_kinds,
+    infer_kind,
+    kind_of_one,
+    trs_kind,
+)
 from xyzw.types.vector import Homogeneous, Normal, Point, Vector, plain3, single3
-
-
-class TransformKind(enum.Enum):
-    """What a transform is known to be; composition and inversion propagate it.
-
-    The kind is an upper bound on the structure, for the whole batch:
-    ``identity`` ⊂ ``translation``; ``rotation`` ⊂ ``rigid`` ⊂ ``similarity``
-    (uniform scale s > 0); ``rigid`` ⊂ ``orthogonal`` (may reflect); ``scale``
-    (diagonal); everything ⊂ ``affine``.
-    """
-
-    IDENTITY = "identity"
-    TRANSLATION = "translation"
-    ROTATION = "rotation"
-    SCALE = "scale"
-    RIGID = "rigid"
-    SIMILARITY = "similarity"
-    ORTHOGONAL = "orthogonal"
-    AFFINE = "affine"
-
-
-K = TransformKind
-# the kinds whose linear part is a rotation (T.rotation)
-_ROTATION_KINDS = frozenset({TransformKind.IDENTITY, TransformKind.TRANSLATION, TransformKind.ROTATION, TransformKind.RIGID})
-# the linear part's class and whether a translation may be present
-_I, _SO3, _DIAG, _SIM, _O3, _GL = "I", "SO3", "DIAG", "SIM", "O3", "GL"
-_PARTS = {
-    K.IDENTITY: (_I, False),
-    K.TRANSLATION: (_I, True),
-    K.ROTATION: (_SO3, False),
-    K.SCALE: (_DIAG, False),
-    K.RIGID: (_SO3, True),
-    K.SIMILARITY: (_SIM, True),
-    K.ORTHOGONAL: (_O3, True),
-    K.AFFINE: (_GL, True),
-}
-
-
-def _kind_of(lin: str, has_t: bool) -> TransformKind:
-    if lin == _I:
-        return K.TRANSLATION if has_t else K.IDENTITY
-    if lin == _SO3:
-        return K.RIGID if has_t else K.ROTATION
-    if lin == _DIAG:
-        return K.AFFINE if has_t else K.SCALE
-    return {_SIM: K.SIMILARITY, _O3: K.ORTHOGONAL}.get(lin, K.AFFINE)
-
-
-def _join_linear(a: str, b: str) -> str:
-    if a == _I:
-        return b
-    if b == _I:
-        return a
-    if a == b:
-        return a
-    pair = {a, b}
-    if pair == {_SO3, _SIM}:
-        return _SIM
-    if pair == {_SO3, _O3}:
-        return _O3
-    return _GL
-
-
-def _scale_class(m: Any) -> str:
-    """A diagonal linear part seen as a class: identity, uniform, a reflection or general."""
-    h = _checks.host(m)
-    if h is None:
-        return _DIAG
-    return _scale_class_of(h[..., [0, 1, 2], [0, 1, 2]])
-
-
-def _scale_class_of(factors: Any) -> str:
-    """Scale factors ``(..., 3)`` seen as a class (see :func:`_scale_class`)."""
-    d = _checks.host(factors)
-    if d is None:
-        return _DIAG
-    if np.all(d == 1):
-        return _I
-    if np.all(d == d[..., :1]) and np.all(d > 0):
-        return _SIM
-    if np.all(np.abs(d) == 1):
-        return _O3
-    return _DIAG
-
-
-_COMPOSED: dict[tuple[str, str], TransformKind] = {}  # by the kinds' values (an Enum member hashes in Python)
-
-
-def compose_kind(ka: TransformKind, kb: TransformKind, a: Any, b: Any) -> TransformKind:
-    """The kind of ``a @ b`` (``a``, ``b`` the transforms, whose matrices decide only for scales)."""
-    key = (ka._value_, kb._value_)
-    known = _COMPOSED.get(key)
-    if known is not None:
-        return known
-    if ka is K.SCALE and kb is K.SCALE:
-        return K.SCALE
-    la, ta = _PARTS[ka]
-    lb, tb = _PARTS[kb]
-    fixed = True  # whether the kinds alone decide (not a scale's matrix): then it is kept for the next time
-    if la == _DIAG and lb not in (_I, _DIAG):
-        la, fixed = _scale_class(a.matrix), False
-    if lb == _DIAG and la not in (_I, _DIAG):
-        lb, fixed = _scale_class(b.matrix), False
-    kind = _kind_of(_join_linear(la, lb), ta or tb)
-    if fixed:
-        _COMPOSED[key] = kind
-    return kind
 
 
 class Decomposition(NamedTuple):
@@ -249,7 +149,7 @@ class Transform(Lazy):
         A scalar ``s`` must be given as a number or a ``(...,)`` array with a
         trailing axis of 1 or 3 to mean per-axis factors.
         """
-        a = _scale_factors(s, "s")
+        a = affine_input.scale_factors(s, "s")
         return cls._trusted(call(_aff.scaling, a, trailing=(4, 4)), K.SCALE)
 
     @classmethod
@@ -280,17 +180,7 @@ class Transform(Lazy):
         if isinstance(rotation, Rotation):  # the quaternion's matrix straight into the 4x4, one pass
             return cls._trusted(call(_aff.from_quaternion, rotation.wxyz, trailing=(4, 4)), K.ROTATION)
         else:
-            m = _checks.float_array(rotation, "rotation", (3, 3))
-            d, err = linalg.rotation_measures(m)
-            bad = ~((err <= linalg._default_atol(m)) & (d > 0))
-            host_bad = _checks.host(bad)
-            if host_bad is None:
-                m = _checks.poison(m, bad, 2)
-            elif np.any(host_bad):
-                raise NotARotationError(
-                    f"`rotation` is not a rotation matrix at batch index {format_indices(host_bad)}: "
-                    f"max |RᵀR − I| = {float(np.max(_checks.to_numpy(err))):.2e}, det = {float(np.min(_checks.to_numpy(d))):.6g}"
-                )
+            m = affine_input.rotation_matrices(rotation, "rotation")
         return cls._trusted(call(_aff.from_linear, m, matrix=(True,), trailing=(4, 4)), K.ROTATION)
 
     @classmethod
@@ -300,7 +190,7 @@ class Transform(Lazy):
         _checks.broadcast_batch(**{n: tuple(p.shape) for n, p in zip(("xy", "xz", "yx", "yz", "zx", "zy"), parts, strict=True)})
         hosts = [_checks.host(p) for p in parts]
         zero = all(h is not None and not np.any(h) for h in hosts)
-        return cls._trusted(call(_aff.shear, _stack_last(parts), trailing=(4, 4)), K.IDENTITY if zero else K.AFFINE)
+        return cls._trusted(call(_aff.shear, affine_input.stack_last(parts), trailing=(4, 4)), K.IDENTITY if zero else K.AFFINE)
 
     @classmethod
     def from_basis(cls, x_axis: Any, y_axis: Any, z_axis: Any, origin: Any = (0.0, 0.0, 0.0)) -> Transform:
@@ -309,7 +199,7 @@ class Transform(Lazy):
         cols = [plain3(v, n) for v, n in zip((x_axis, y_axis, z_axis, origin), names, strict=True)]
         _checks.broadcast_batch(**{n: tuple(c.shape[:-1]) for n, c in zip(names, cols, strict=True)})
         m = call(_aff.from_basis, *cols, trailing=(4, 4))
-        return cls._trusted(m, _infer_kind(m))
+        return cls._trusted(m, infer_kind(m))
 
     @classmethod
     def from_trs(cls, *, translation: Any = (0.0, 0.0, 0.0), rotation: Any = None, scale: Any = 1.0) -> Transform:
@@ -319,13 +209,11 @@ class Transform(Lazy):
         the batch shapes broadcast. With a Rotation the matrix is made in one pass."""
         if rotation is None or isinstance(rotation, Rotation):
             t = plain3(translation, "translation")
-            sc = _scale_factors(scale, "scale")
+            sc = affine_input.scale_factors(scale, "scale")
             q = rotation.wxyz if rotation is not None else np.array([1.0, 0.0, 0.0, 0.0], dtype=t.dtype)
             _checks.broadcast_batch(translation=tuple(t.shape[:-1]), rotation=tuple(q.shape[:-1]), scale=tuple(sc.shape[:-1]))
             m = call(_aff.from_trs, t, q, sc, trailing=(4, 4))
-            lin = _join_linear(_join_linear(_PARTS[K.TRANSLATION][0], _PARTS[K.ROTATION if rotation is not None else K.IDENTITY][0]),
-                               _scale_class_of(sc))  # fmt: skip
-            return cls._trusted(m, _kind_of(lin, True))
+            return cls._trusted(m, trs_kind(rotation is not None, sc))
         out = cls.from_translation(translation)
         if rotation is not None:
             out = out.compose(cls.from_rotation(rotation))
@@ -343,29 +231,8 @@ class Transform(Lazy):
             one = _one_matrix(c)
             if one is not None:
                 return one
-        a = _checks.float_array(m, "m", (4, 4))
-        tol = 8 * _checks.eps(a.dtype)
-        host = _checks.host(a)
-        if host is not None:
-            last = host[..., 3, :]
-            bad = np.any(np.abs(last - np.array([0.0, 0.0, 0.0, 1.0])) > tol, axis=-1)
-            if np.any(bad):
-                first = last[tuple(np.argwhere(np.atleast_1d(bad))[0])] if last.ndim > 1 else last
-                raise XyzwError(
-                    f"last row of transformation matrix `m` must be [0, 0, 0, 1], got {np.array2string(first, separator=', ')} "
-                    f"at batch index {format_indices(bad)}; a projective matrix belongs to xyzw.Projection"
-                )
-        if isinstance(a, np.ndarray):
-            fixed = host.copy()
-            fixed[..., 3, :] = (0.0, 0.0, 0.0, 1.0)
-            return cls._trusted(fixed, _infer_kind(fixed))
-        # the exact last row, keeping the array's namespace, device and autodiff graph
-        xp = num.namespace(a)
-        row = xp.asarray([0.0, 0.0, 0.0, 1.0], dtype=a.dtype, device=_device(a))
-        fixed = xp.concat([a[..., :3, :], xp.broadcast_to(row, (*a.shape[:-2], 1, 4))], axis=-2)
-        if host is None:  # lazy: the elements with a wrong last row come out NaN
-            return cls._trusted(_checks.poison(fixed, xp.any(xp.abs(a[..., 3, :] - row) > tol, axis=-1), 2), K.AFFINE)
-        return cls._trusted(fixed, _infer_kind(fixed))
+        fixed = affine_input.affine_matrices(m)
+        return cls._trusted(fixed, infer_kind(fixed))
 
     # --- accessors ------------------------------------------------------
     @property
@@ -394,17 +261,8 @@ class Transform(Lazy):
         array([0.707107, 0.      , 0.      , 0.707107])
         """
         lin = self.linear
-        if self.kind not in _ROTATION_KINDS:
-            d, err = linalg.rotation_measures(lin)
-            bad = ~((err <= linalg._default_atol(lin)) & (d > 0))
-            host_bad = _checks.host(bad)
-            if host_bad is not None and np.any(host_bad):
-                worst = float(np.max(np.where(host_bad, err, 0.0)))
-                raise NotARotationError(
-                    f"`T.rotation`: the linear part of this {self.kind.value} transform is not a rotation at batch index "
-                    f"{format_indices(host_bad)} (max |LᵀL − I| = {worst:.3g}, det = {float(np.min(np.where(host_bad, d, np.inf))):.6g}); "
-                    "T.decompose() gives its rotation, scale and shear"
-                )
+        if self.kind not in ROTATION_KINDS:
+            affine_input.require_rotation_part(lin, self.kind.value)
         return Rotation.from_matrix(lin).with_frames(self.to, self.frm)
 
     @property
@@ -613,7 +471,7 @@ class Transform(Lazy):
         parts = call(_aff.decompose, self.matrix, matrix=(True,))
         return Decomposition(
             translation=readonly(parts[..., 0:3] + 0.0),
-            rotation=Rotation.from_matrix(_reshape(parts[..., 3:12], (*parts.shape[:-1], 3, 3)), orthonormalize=True),
+            rotation=Rotation.from_matrix(affine_input.reshape(parts[..., 3:12], (*parts.shape[:-1], 3, 3)), orthonormalize=True),
             scale=readonly(parts[..., 12:15] + 0.0),
             shear=readonly(parts[..., 15:18] + 0.0),
         )
@@ -636,6 +494,8 @@ class Transform(Lazy):
     def exp(cls, xi: Any) -> Transform:
         """exp(ξ) for twists ξ = (v, ω) ``(..., 6)``, translation part first: [R, Jl(ω) v; 0 1], R = exp(ω)."""
         a = _checks.float_array(xi, "xi", (6,), keep=False)
+        from xyzw.kernels import lie as _lie  # the Lie group's kernels load with its first use
+
         return cls._trusted(call(_lie.se3_exp, a, trailing=(4, 4)), K.RIGID)
 
     def _require_rigid(self, what: str) -> None:
@@ -649,11 +509,15 @@ class Transform(Lazy):
         """log(T) = (Jl(ω)⁻¹ t, ω) ``(..., 6)`` with ω = log R, θ in [0, π]; a transform that is not rigid
         raises :class:`~xyzw.errors.NotARotationError`."""
         self._require_rigid("Transform.log")
+        from xyzw.kernels import lie as _lie
+
         return call(_lie.se3_log, self.matrix, matrix=(True,))
 
     def adjoint(self) -> Any:
         """Ad(T) ``(..., 6, 6)`` = [[R, [t]× R], [0, R]] for ξ = (v, ω): T exp(ξ) T⁻¹ = exp(Ad(T) ξ)."""
         self._require_rigid("Transform.adjoint")
+        from xyzw.kernels import lie as _lie
+
         return call(_lie.se3_adjoint, self.matrix, matrix=(True,), trailing=(6, 6))
 
     def plus(self, delta: Any) -> Transform:
@@ -698,123 +562,22 @@ _COMPOSE = traced(_aff.compose, (16, 16))
 _APPLY_TO = {kernel: traced(kernel, (16, 3)) for kernel in (_aff.apply_point, _aff.apply_vector)}
 _TRANSLATION_ONE = traced(_aff.translation, (3,))
 _ELEMENTARY_ONE = tuple(traced(_aff.elementary_rotation, (1,), {"axis": axis}) for axis in range(3))
-_KIND_MEASURES = traced(_aff.kind_measures, (9,))
 _APPLY_HOMOGENEOUS = traced(_aff.apply_homogeneous, (16, 4))
 _INVERSE_ORTHOGONAL = traced(_aff.inverse_orthogonal, (16,))
 
 
-def _reshape(a: Any, shape: tuple[int, ...]) -> Any:
-    return a.reshape(shape) if isinstance(a, np.ndarray) else num.namespace(a).reshape(a, shape)
-
-
-def _device(a: Any) -> Any:
-    import array_api_compat
-
-    return array_api_compat.device(a)
+_TOL8 = 8 * _checks.eps(np.dtype(np.float64))  # from_matrix's tolerance for the last row of a float64 matrix
 
 
 def _one_matrix(c: tuple[float, ...]) -> Transform | None:
     """:meth:`Transform.from_matrix` of one float64 matrix's 16 finite floats when the last row is ``0 0 0 1``
-    to its tolerance and the floats decide the kind (:func:`_kind_of_one`); else None."""
+    to its tolerance and the floats decide the kind (:func:`kind_of_one`); else None."""
     tol = _TOL8
     if abs(c[12]) > tol or abs(c[13]) > tol or abs(c[14]) > tol or abs(c[15] - 1.0) > tol:
         return None  # the general path raises
     fixed = (*c[:12], 0.0, 0.0, 0.0, 1.0)
-    kind = _kind_of_one(fixed)
+    kind = kind_of_one(fixed)
     return None if kind is None else Transform._trusted(fixed, kind)
-
-
-_EPS = _checks.eps(np.dtype(np.float64))
-_TOL8 = 8 * _EPS  # from_matrix's tolerance for the last row of a float64 matrix
-_TOL64 = 64 * _EPS  # linalg.classify_array's tolerance for float64
-_MARGIN = 16 * _EPS  # more than the rounding by which two ways of computing a Gram entry differ
-
-
-def _kind_of_one(c: tuple[float, ...]) -> TransformKind | None:
-    """:func:`_infer_kind` of one float64 matrix (its 16 floats, last row exact) decided on the floats where
-    the decision is clear of its tolerances, else None (then the batch path's SVD decides).
-
-    As in :func:`xyzw.linalg.classify_array`, the linear part L is judged scaled to a largest entry of 1,
-    where ``unit`` asks every singular value of L within ``tol`` of 1, ``uniform`` the largest and smallest
-    within ``tol`` of each other, and ``skew`` an off-diagonal entry of the Gram matrix LᵀL over ``tol``.
-    The eigenvalues of LᵀL are the squared singular values and differ from its diagonal by at most its
-    deviation from diagonal, so a Gram matrix within tol/2 of the identity (of its mean diagonal) is
-    unit (uniform) with room to spare, and one with an entry 3·tol away (12·tol times the mean) is not;
-    in between, None. The measures are :func:`xyzw.kernels.affine.kind_measures`.
-    """
-    lin = (c[0], c[1], c[2], c[4], c[5], c[6], c[8], c[9], c[10])
-    tmax = max(abs(c[3]), abs(c[7]), abs(c[11]))
-    has_t = tmax > _TOL64 * (tmax if tmax > 1.0 else 1.0)  # classify_array's translation test
-    if lin == (1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0):
-        return K.TRANSLATION if has_t else K.IDENTITY
-    if not has_t and lin[1] == 0.0 and lin[2] == 0.0 and lin[3] == 0.0 and lin[5] == 0.0 and lin[6] == 0.0 and lin[7] == 0.0:
-        return K.SCALE
-    scale, frob_unit, dev_unit, det, mean, frob_uniform, dev_uniform, off = _KIND_MEASURES.f(*lin)
-    if not 1e-150 < scale < 1e150:  # a zero matrix, or one whose Gram matrix would leave the range: the SVD judges it
-        return None
-    if frob_unit <= 0.5 * _TOL64:  # orthogonal: rigid (or a rotation) unless it reflects
-        if det > 0.0:
-            return K.RIGID if has_t else K.ROTATION
-        return K.ORTHOGONAL
-    if dev_unit <= 3 * _TOL64:
-        return None
-    if frob_uniform > 0.5 * _TOL64 * mean:
-        # an eigenvalue spread over 12 tol·mean (at least 4 tol times the largest): singular values 2 tol apart
-        if max(dev_uniform, off) > 12 * _TOL64 * mean:
-            return K.AFFINE  # not a uniform scale (and not orthogonal): nothing smaller holds
-        return None
-    if abs(off - _TOL64) <= _MARGIN:
-        return None
-    return K.SIMILARITY if det > 0.0 and off <= _TOL64 else K.AFFINE
-
-
-def _infer_kind(m: Any) -> TransformKind:
-    """The smallest kind that holds every element to working precision (affine for lazy arrays)."""
-    host = _checks.host(m)
-    if host is None:
-        return K.AFFINE
-    c = linalg.classify_array(host, None)
-    lin = host[..., :3, :3]
-    has_t = bool(np.any(c.translation))
-    if np.all(lin == np.eye(3)):
-        return K.TRANSLATION if has_t else K.IDENTITY
-    offdiag = lin * (1 - np.eye(3))
-    if not has_t and np.all(offdiag == 0):
-        return K.SCALE
-    if np.all(c.rigid):
-        return K.RIGID if has_t else K.ROTATION
-    if np.all(c.orthogonal):
-        return K.ORTHOGONAL
-    if np.all((c.uniform_scale | c.rigid) & ~c.reflection & ~c.skew):
-        return K.SIMILARITY
-    return K.AFFINE
-
-
-def _scale_factors(s: Any, name: str) -> Any:
-    """Scale factors ``(..., 3)`` from a number or ``(...)`` (uniform) or ``(..., 3)`` (per axis)."""
-    a = _checks.float_array(s, name)
-    if a.ndim == 0 or a.shape[-1] != 3:
-        a = readonly(np.stack([a, a, a], axis=-1)) if isinstance(a, np.ndarray) else _stack3(a)
-    return a
-
-
-def _stack_last(parts: list[Any]) -> Any:
-    """Arrays of broadcastable shapes stacked along a new last axis (in their namespace)."""
-    if all(isinstance(p, np.ndarray) for p in parts):
-        return np.stack(np.broadcast_arrays(*parts), axis=-1)
-    import array_api_compat
-
-    like = next(p for p in parts if not isinstance(p, np.ndarray))
-    xp = array_api_compat.array_namespace(like)
-    parts = [_checks.from_host(p, like) if isinstance(p, np.ndarray) else p for p in parts]
-    return xp.stack(xp.broadcast_arrays(*parts), axis=-1)
-
-
-def _stack3(a: Any) -> Any:
-    import array_api_compat
-
-    xp = array_api_compat.array_namespace(a)
-    return xp.stack([a, a, a], axis=-1)
 
 
 def _rotation_as_transform(rotation: Rotation) -> Transform:
@@ -824,23 +587,11 @@ def _rotation_as_transform(rotation: Rotation) -> Transform:
 _rotation_module._ABOVE["as_transform"] = _rotation_as_transform  # Rotation.as_transform
 
 
-def _composed_kinds() -> dict[tuple[TransformKind, TransformKind], TransformKind]:
-    """The kinds of products that the kinds alone decide (a scale's matrix decides the others)."""
-    out = {}
-    for ka in TransformKind:
-        for kb in TransformKind:
-            la, lb = _PARTS[ka][0], _PARTS[kb][0]
-            if (la == _DIAG and lb not in (_I, _DIAG)) or (lb == _DIAG and la not in (_I, _DIAG)):
-                continue
-            out[(ka, kb)] = compose_kind(ka, kb, None, None)
-    return out
-
-
 # the common operations on one value in C (the extension's, where it is built), the Python methods otherwise
 _x.install_fast_methods(
     Transform,
     __matmul__=(
-        (_x.OWNER, _aff.compose, (16, 16), _x.OWNER, _composed_kinds(), False),
+        (_x.OWNER, _aff.compose, (16, 16), _x.OWNER, composed_kinds(), False),
         (Point, _aff.apply_point, (16, 3), Point, None, False),
         (Vector, _aff.apply_vector, (16, 3), Vector, None, False),
         (Homogeneous, _aff.apply_homogeneous, (16, 4), Homogeneous, None, False),

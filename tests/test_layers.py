@@ -86,3 +86,41 @@ def test_a_lazy_name_is_the_class_its_module_defines():
     assert (xw.Camera, xw.project, xw.Slerp, xw.FrameGraph) == (Camera, project, Slerp, FrameGraph)
     with pytest.raises(AttributeError, match="no attribute 'Kamera'"):
         xw.Kamera  # noqa: B018
+
+
+@pytest.mark.parametrize("enabled", [True, False])
+def test_import_xyzw_leaves_the_garbage_collector_as_it_found_it(enabled):
+    import subprocess
+    import sys
+
+    code = f"import gc\n{'gc.enable()' if enabled else 'gc.disable()'}\nimport xyzw\nprint(gc.isenabled())\n"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout.strip()
+    assert out == str(enabled)
+
+
+def test_a_failed_import_of_xyzw_turns_the_garbage_collector_back_on():
+    import subprocess
+    import sys
+
+    code = (
+        "import gc, sys\n"
+        "sys.modules['xyzw.types.vector'] = None  # a module of the core that cannot be imported\n"
+        "try:\n    import xyzw\nexcept ImportError:\n    print('raised', gc.isenabled())\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout.strip()
+    assert out == "raised True"
+
+
+def test_import_xyzw_leaves_the_modules_of_rarer_operations_for_their_first_use():
+    import subprocess
+    import sys
+
+    rarer = ("xyzw.interop.display", "xyzw.arrays.basis", "xyzw.kernels.lie", "xyzw.arrays.rotation_mean", "xyzw.arrays.rotation_matrix")
+    code = (
+        f"import sys, numpy as np, xyzw as xw\nrarer = {rarer!r}\n"
+        "print([m for m in rarer if m in sys.modules])\n"
+        "xw.display, xw.basis, xw.Transform.exp(np.zeros(6)), xw.Rotation.identity((2,)).mean(), xw.Rotation.from_matrix(np.eye(3))\n"
+        "print([m for m in rarer if m not in sys.modules])\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout.split("\n")
+    assert out[:2] == ["[]", "[]"]

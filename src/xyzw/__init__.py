@@ -8,34 +8,44 @@ Point([1., 2., 8.])
 
 from __future__ import annotations
 
+import gc as _gc
 import importlib
 import importlib.machinery
 import sys
 from types import ModuleType
 from typing import TYPE_CHECKING, Any, cast
 
-from xyzw.arrays import linalg, vec
-from xyzw.backend.dispatch import set_fused
-from xyzw.errors import (
-    ArgumentTypeError,
-    DegenerateInputError,
-    FrameMismatchError,
-    NonFiniteError,
-    NotARotationError,
-    NotSubscriptableError,
-    PointAtInfinityError,
-    ResourceLimitError,
-    ShapeError,
-    SingularMatrixError,
-    XyzwError,
-)
-from xyzw.types import euler
-from xyzw.types.euler import Euler, wrap_angle
-from xyzw.types.quaternion import Quaternion
-from xyzw.types.rotation import Rotation
-from xyzw.types.transform import Decomposition, Transform
-from xyzw.types.transform_kind import TransformKind
-from xyzw.types.vector import Homogeneous, Normal, Point, Vector
+# The modules below make thousands of objects that live as long as the process (classes, functions, the
+# tables of the compiled kernels). Run as they are made, the cyclic garbage collector finds none of them to
+# free, so it waits until they are made; it is left as it was found.
+_collecting = _gc.isenabled()
+_gc.disable()
+try:
+    from xyzw.arrays import linalg, vec
+    from xyzw.backend.dispatch import set_fused
+    from xyzw.errors import (
+        ArgumentTypeError,
+        DegenerateInputError,
+        FrameMismatchError,
+        NonFiniteError,
+        NotARotationError,
+        NotSubscriptableError,
+        PointAtInfinityError,
+        ResourceLimitError,
+        ShapeError,
+        SingularMatrixError,
+        XyzwError,
+    )
+    from xyzw.types import euler
+    from xyzw.types.euler import Euler, wrap_angle
+    from xyzw.types.quaternion import Quaternion
+    from xyzw.types.rotation import Rotation
+    from xyzw.types.transform import Decomposition, Transform
+    from xyzw.types.transform_kind import TransformKind
+    from xyzw.types.vector import Homogeneous, Normal, Point, Vector
+finally:
+    if _collecting:
+        _gc.enable()
 
 if TYPE_CHECKING:
     from xyzw.interop.frames import FrameGraph, UnknownFrameError

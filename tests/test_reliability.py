@@ -21,6 +21,18 @@ def test_product_of_huge_scales_raises_overflow_not_inf():
         S(HUGE) @ S(HUGE) @ S(HUGE)
 
 
+@pytest.mark.parametrize(
+    ("operation", "name"),
+    [
+        (lambda: xw.Rotation.from_mrp(np.array([[HUGE, 0, 0], [0, 0, 0]])), "Rotation.from_mrp"),  # a method of Rotation's base
+        (lambda: xw.Vector(np.full((2, 3), HUGE)).dot(xw.Vector(np.full((2, 3), HUGE))), "Vector.dot"),  # of Vector's and Point's
+    ],
+)
+def test_an_overflow_names_the_operation_by_the_class_it_was_called_on(operation, name):
+    with pytest.raises(xw.NonFiniteError, match=rf"overflow: {name} "):
+        operation()
+
+
 def test_overflowing_batch_names_the_batch_indices():
     T = S(np.array([[1.0, 1, 1], [HUGE, HUGE, HUGE], [2.0, 2, 2]]))
     with pytest.raises(xw.NonFiniteError, match=r"overflow.*batch index \[1\]"):

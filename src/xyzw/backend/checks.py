@@ -319,9 +319,21 @@ def public_operation(default: str) -> str:
     f: Any = sys._getframe(1)
     while f is not None:
         if f.f_globals.get("__name__", "").startswith(_PUBLIC_LAYERS):
-            name = f.f_code.co_qualname
+            name = _method_name(f)
         f = f.f_back
     return name or default
+
+
+def _method_name(frame: Any) -> str:
+    """``Class.method`` for a frame of a method, named by the class it was called on (a method of a base,
+    such as ``Rotation``'s of ``ScipyMethods``, by ``Rotation``); the code's qualified name otherwise."""
+    code = frame.f_code
+    qual: str = code.co_qualname
+    if qual.count(".") != 1 or "<" in qual or not code.co_argcount or code.co_varnames[0] not in ("self", "cls"):
+        return qual
+    owner = frame.f_locals.get(code.co_varnames[0])
+    cls = owner if isinstance(owner, type) else type(owner)
+    return f"{cls.__name__}.{code.co_name}"
 
 
 def overflow_error(kernel: str, bad: Any = None) -> NonFiniteError:

@@ -12,7 +12,6 @@ import numpy as np
 from xyzw.backend import checks as _checks
 from xyzw.backend import extension as _extension
 from xyzw.backend import lift as _lift
-from xyzw.backend.trace import python_function
 from xyzw.backend.values import (
     _F64,
     _NDARRAY,
@@ -306,7 +305,9 @@ class Traced:
     def _first(self, *xs: Any) -> Any:
         kernel, widths, static, dyn = self.sig
         fn = _extension.scalar(_extension.kernel_name(kernel), widths, static, dyn)
-        if fn is None:
+        if fn is None:  # the tracer loads here, where the extension is not built or not used
+            from xyzw.backend.trace import python_function
+
             fn = python_function(kernel, widths + (1,) * len(dyn), (False,) * len(widths) + (True,) * len(dyn), static, dyn)
         self.f = _untraced(*self.sig) if fn is None else fn  # each refuses an overflow, as call does
         return self.f(*xs)

@@ -94,7 +94,8 @@ def scale_factors(s: Any, name: str) -> Any:
     """Scale factors ``(..., 3)`` from a number or ``(...)`` (uniform) or ``(..., 3)`` (per axis)."""
     a = _checks.float_array(s, name)
     if a.ndim == 0 or a.shape[-1] != 3:
-        a = readonly(np.stack([a, a, a], axis=-1)) if isinstance(a, np.ndarray) else _stack3(a)
+        a = stack_last([a, a, a])
+        a = readonly(a) if isinstance(a, np.ndarray) else a
     return a
 
 
@@ -109,9 +110,3 @@ def stack_last(parts: list[Any]) -> Any:
     parts = [_checks.from_host(p, like) if isinstance(p, np.ndarray) else p for p in parts]
     return xp.stack(xp.broadcast_arrays(*parts), axis=-1)
 
-
-def _stack3(a: Any) -> Any:
-    import array_api_compat
-
-    xp = array_api_compat.array_namespace(a)
-    return xp.stack([a, a, a], axis=-1)

@@ -114,16 +114,6 @@ def one_triple(axes: tuple[int, int, int], frame: str) -> Traced:
     return t
 
 
-def refuse_zero(v: Any, message: str) -> None:
-    """Raise DegenerateInputError (``message`` formatted with the indices) where a vector is zero."""
-    h = _checks.host(v)
-    if h is None:  # lazy: a zero vector comes out NaN (0/0)
-        return
-    z = np.all(h == 0, axis=-1)
-    if np.any(z):
-        raise DegenerateInputError(message.format(format_indices(z)))
-
-
 def padded_euler(angles: Any, seq: str) -> tuple[Any, str]:
     """One or two axes: the angles padded to a proper three-axis sequence whose missing angles are 0, and
     that sequence."""

@@ -84,18 +84,22 @@ def normalized(a: Any) -> Any:
     return normalize(a)
 
 
-def require_nonzero(a: Any, name: str) -> None:
-    """The array ``a`` ``(..., 3)`` has no zero-length element (lazy arrays: a zero vector comes out NaN)."""
+def require_nonzero(a: Any, name: str, message: str | None = None) -> None:
+    """The array ``a`` ``(..., 3)`` has no zero-length element (lazy arrays: a zero vector comes out NaN).
+
+    A zero one raises :class:`~xyzw.errors.DegenerateInputError` with ``message``, its ``{}`` the batch
+    indices (default: ``a`` named ``name`` has zero length there, and no direction)."""
+    text = f"`{name}` has zero length at batch index {{}}; its direction is undefined" if message is None else message
     if isinstance(a, np.ndarray) and a.ndim == 1:
         if any(a.tolist()):
             return
-        raise DegenerateInputError(f"`{name}` has zero length at batch index [()]; its direction is undefined")
+        raise DegenerateInputError(text.format("[()]"))
     h = _checks.host(a)
     if h is None:  # lazy: a zero vector comes out NaN (0/0)
         return
     zero = np.all(h == 0, axis=-1)
     if np.any(zero):
-        raise DegenerateInputError(f"`{name}` has zero length at batch index {format_indices(zero)}; its direction is undefined")
+        raise DegenerateInputError(text.format(format_indices(zero)))
 
 
 def t_param(t: Any, like: Any) -> Any:

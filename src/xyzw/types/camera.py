@@ -28,6 +28,7 @@ from typing import Any
 import numpy as np
 
 from xyzw.arrays import linalg
+from xyzw.arrays.vec import require_nonzero
 from xyzw.backend import checks as _checks
 from xyzw.backend import extension as _x
 from xyzw.backend import lift as _lift
@@ -61,15 +62,6 @@ def _v3(x: Any, name: str) -> Any:
 
 def _v3_host(x: Any, name: str) -> Any:
     return _checks.to_numpy(_v3(x, name))
-
-
-def _nonzero(v: Any, name: str) -> None:
-    h = _checks.host(v)
-    if h is None:  # lazy: a zero vector gives NaN (0/0) in the view matrix
-        return
-    zero = ~np.any(h != 0, axis=-1)
-    if np.any(zero):
-        raise DegenerateInputError(f"`{name}` has zero length at batch index {format_indices(zero)}")
 
 
 def _parallel_check(a: Any, b: Any, name_a: str, name_b: str, dtype: Any) -> None:
@@ -115,8 +107,8 @@ class Camera(Frozen):
         q = _v3(vrp, "vrp")
         vpn_a = _v3(vpn, "vpn")
         vuv_a = _v3(vuv, "vuv")
-        _nonzero(vpn_a, "vpn")
-        _nonzero(vuv_a, "vuv")
+        require_nonzero(vpn_a, "vpn")
+        require_nonzero(vuv_a, "vuv")
         _parallel_check(vpn_a, vuv_a, "`vpn`", "vuv", q.dtype)
         _checks.broadcast_batch(vrp=q.shape[:-1], vpn=vpn_a.shape[:-1], vuv=vuv_a.shape[:-1])
         m = call(_cam.from_vrp, q, vpn_a, vuv_a, trailing=(4, 4))
@@ -153,7 +145,7 @@ class Camera(Frozen):
             raise DegenerateInputError(
                 f"look_at: `eye` and `target` coincide at batch index {format_indices(same)}; the view direction is undefined"
             )
-        _nonzero(up_a, "up")
+        require_nonzero(up_a, "up")
         _parallel_check(d, up_a, "the view direction", "up", e.dtype)
         if forward == "+z":
             return cls.from_vrp(e, d, up_a)

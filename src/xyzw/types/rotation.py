@@ -16,6 +16,7 @@ import numpy as np
 
 from xyzw.arrays import format as _format
 from xyzw.arrays import rotation_checks as _rc
+from xyzw.arrays.vec import require_nonzero
 from xyzw.backend import checks as _checks
 from xyzw.backend import extension as _x
 from xyzw.backend.dispatch import Traced, apply, apply_array, call, call_checking, call_finite, traced
@@ -192,7 +193,7 @@ class Rotation(Lazy, ScipyMethods):
     def from_axis_angle(cls, axis: Any, angle: Any) -> Rotation:
         """The rotation by ``angle`` (radians, right-handed) about ``axis`` (normalised; zero raises)."""
         ax = plain3(axis, "axis")
-        _rc.refuse_zero(ax, "`axis` must be non-zero (zero at batch index {})")
+        require_nonzero(ax, "axis", "`axis` must be non-zero (zero at batch index {})")
         th = _checks.float_array(angle, "angle")
         _checks.broadcast_batch(axis=tuple(ax.shape[:-1]), angle=tuple(th.shape))
         tt = float(th) if isinstance(th, np.ndarray) and th.ndim == 0 else th
@@ -291,7 +292,7 @@ class Rotation(Lazy, ScipyMethods):
         """
         va, vb = plain3(a, "a"), plain3(b, "b")
         for v, n in ((va, "a"), (vb, "b")):
-            _rc.refuse_zero(v, f"Cannot align zero-length vector `{n}` (batch index {{}})")
+            require_nonzero(v, n, f"Cannot align zero-length vector `{n}` (batch index {{}})")
         _checks.broadcast_batch(a=tuple(va.shape[:-1]), b=tuple(vb.shape[:-1]))
         tol = 8 * _checks.eps(wider(va, vb).dtype)
         return cls._trusted(call(_q.from_two_vectors, va, vb, tol=tol))

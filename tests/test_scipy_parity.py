@@ -169,12 +169,34 @@ def test_davenport_with_a_batch_of_axes_matches_scipy(frame):
     R = xw.Rotation.from_davenport(axes, angles, frame=frame)
     s = S.Rotation.from_davenport(axes, frame, angles)
     assert _angle(R, s) < 1e-14
-    np.testing.assert_allclose(R.as_davenport(axes, frame=frame), s.as_davenport(axes, frame), atol=1e-12)
+    got, ref = R.as_davenport(axes, frame=frame), s.as_davenport(axes, frame)
+    # the second angle in [−|λ|, π − |λ|]: λ = 0 where n₃ = n₁, π/2 where n₃ = n₁ × n₂
+    low = np.where(np.all(axes[:, 2] == axes[:, 0], axis=-1), 0.0, -np.pi / 2)
+    assert np.all((got[:, 1] >= low - 1e-12) & (got[:, 1] <= low + np.pi + 1e-12)), got[:, 1]
+    assert _angle(xw.Rotation.from_davenport(axes, got, frame=frame), s) < 1e-14
+    # scipy's own answer where it lies in those ranges: where n₃ = n₁, scipy picks its set of angles by the
+    # sign of the rounding error in n₃·(n₁×n₂), and about half the time gives the other set
+    agrees = (ref[:, 1] >= low - 1e-12) & (ref[:, 1] <= low + np.pi + 1e-12)
+    assert agrees.sum() >= 5
+    np.testing.assert_allclose(got[agrees], ref[agrees], atol=1e-12)
     # one set of axes for many rotations, and many sets for one rotation, broadcast as batches do
     assert R.as_davenport(axes[0], frame=frame).shape == (20, 3)
     assert R[0].as_davenport(axes, frame=frame).shape == (20, 3)
     with pytest.raises(xw.ShapeError, match="`axes` \\(4,\\)"):
         R.as_davenport(axes[:4], frame=frame)
+
+
+@pytest.mark.parametrize("frame", ["intrinsic", "extrinsic"])
+def test_davenport_with_the_third_axis_along_the_first_takes_lambda_exactly(frame):
+    # n₃ = ±n₁ up to rounding: λ = 0 (second angle in [0, π]) or π (in [−π, 0]), whatever the rounding's sign
+    Q = S.Rotation.random(40, rng=rng).as_matrix()
+    for sign, low in ((1.0, 0.0), (-1.0, -np.pi)):
+        axes = np.stack([Q[:, :, 0], Q[:, :, 1], sign * Q[:, :, 0]], axis=1)
+        angles = rng.uniform(-3, 3, (40, 3))
+        R = xw.Rotation.from_davenport(axes, angles, frame=frame)
+        got = R.as_davenport(axes, frame=frame)
+        assert np.all((got[:, 1] >= low - 1e-12) & (got[:, 1] <= low + np.pi + 1e-12)), got[:, 1]
+        assert _angle(xw.Rotation.from_davenport(axes, got, frame=frame), R.to_scipy()) < 1e-13
 
 
 def test_float32_in_float32_out():

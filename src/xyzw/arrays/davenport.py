@@ -18,6 +18,7 @@ from xyzw.errors import ShapeError, XyzwError
 from xyzw.kernels import quat as _q
 
 _LOCK = 1e-7
+_PARALLEL = 8 * float(np.finfo(np.float64).eps)  # |n3 · (n1 × n2)| of unit axes with n3 = ±n1, rounded
 
 
 def unit_axes(axes: Any, n: int | None = None) -> Any:
@@ -65,7 +66,11 @@ def as_davenport(wxyz: Any, axes: Any, intrinsic: bool) -> Any:
     if intrinsic:  # the method is for extrinsic angles: reverse the axes, then the angles
         n1, n3 = n3, n1
     cross = np.cross(n1, n2)
-    lamb = np.arctan2(np.sum(n3 * cross, axis=-1), np.sum(n3 * n1, axis=-1))
+    # λ, the angle from n1 to n3 about n2; a third axis along ±n1 to within rounding is taken as exactly so
+    # (λ = 0 or π): the sign of a rounding error must not pick which of the two sets of angles comes out
+    sin_lamb = np.sum(n3 * cross, axis=-1)
+    sin_lamb = np.where(np.abs(sin_lamb) <= _PARALLEL, 0.0, sin_lamb)
+    lamb = np.arctan2(sin_lamb, np.sum(n3 * n1, axis=-1))
     flip = lamb < 0  # the other set of angles, compatible with the Euler ranges
     sign = np.where(flip, -1.0, 1.0)[..., None]
     n2, lamb, cross = sign * n2, np.abs(lamb), sign * cross

@@ -5,7 +5,6 @@ reference. The kernels come from the registry of ``test_backends``, so a new
 kernel joins this matrix as soon as it has a row there.
 """
 
-import importlib.metadata
 import math
 
 import numpy as np
@@ -319,25 +318,17 @@ def test_values_are_jax_pytrees():
     assert len(leaves) == 1
 
 
-def _torch_version() -> str:
-    try:
-        return importlib.metadata.version("torch")
-    except importlib.metadata.PackageNotFoundError:
-        return ""
-
-
 @pytest.mark.filterwarnings("ignore")  # torch.compile internals warn (deprecations in torch itself), not xyzw
-@pytest.mark.xfail(  # docs/backends.md: torch's tracer, not xyzw
-    _torch_version().startswith("2.14."),
-    strict=True,
-    reason="torch 2.14's tracer fails on a slot descriptor's __set__ after a graph break",
-)
 def test_torch_compile_does_not_break_the_public_functions():
     torch = pytest.importorskip("torch")
     torch._dynamo.reset()
 
     def f(v, x, m):
-        return R.from_rotvec(v).apply(x) + xw.Transform.from_matrix(m).inverse().apply_points(x)
+        # every value type built from batches (torch 2.14's tracer fails on a slot descriptor's __set__ after a
+        # graph break, so batches are stored by object.__setattr__: see xyzw.backend.values.slot_setters)
+        e = xw.Euler(v, "ZYX", frame="intrinsic").to_rotation().apply(x)
+        n = (xw.Vector(x).normalized() + xw.Vector(v)).array
+        return R.from_rotvec(v).apply(x) + xw.Transform.from_matrix(m).inverse().apply_points(x) + e + n
 
     args = (torch.asarray(_v), torch.asarray(_p), torch.asarray(_A))
     compiled = torch.compile(f)

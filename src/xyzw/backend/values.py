@@ -58,7 +58,9 @@ def _rebuild(cls: type, state: dict[str, Any]) -> Any:
 
 def slot_setters(cls: type, *names: str) -> tuple[Any, ...]:
     """The setters of ``cls``'s slots ``names``: building a value by them skips Frozen's ``__setattr__``
-    (the scalar path makes one value per operation)."""
+    (the scalar path makes one value per operation). A batch's slots are set by ``object.__setattr__``
+    (``Frozen._init``) instead: torch.compile (torch 2.14) fails on a slot descriptor's ``__set__`` after a
+    graph break, and follows ``object.__setattr__``; for a batch the extra 35 ns do not count."""
     found = []
     for name in names:
         owner = next(k for k in cls.__mro__ if name in vars(k))
@@ -286,9 +288,8 @@ class Lazy(NumpyLike, Frozen, _Storage):
         """Set from a trusted read-only array or a tuple of one value's floats (row-major)."""
         if type(data) is tuple:
             _set_lazy_c(self, data)
-        else:
-            _set_lazy_a(self, data)
-            _set_lazy_c(self, single_components(data, self.TRAILING))
+        else:  # a batch: by object.__setattr__ (see slot_setters)
+            self._init(_a=data, _c=single_components(data, self.TRAILING))
 
     def _compared(self) -> Any:
         return self._data()

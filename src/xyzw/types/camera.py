@@ -34,7 +34,7 @@ from xyzw.backend import extension as _x
 from xyzw.backend import lift as _lift
 from xyzw.backend.dispatch import call, traced
 from xyzw.backend.pytree import pytree
-from xyzw.backend.values import Frozen, finite_floats, packed, readonly, slot_setters
+from xyzw.backend.values import Frozen, finite_floats, packed, readonly
 from xyzw.errors import DegenerateInputError, ShapeError, XyzwError, format_indices
 from xyzw.kernels import camera as _cam
 from xyzw.kernels import mat as _mat
@@ -164,8 +164,7 @@ class Camera(Frozen):
         if cls is Camera and _make_camera is not None:
             return _make_camera(view, forward)  # type: ignore[no-any-return]
         obj = object.__new__(cls)
-        _set_view(obj, view)
-        _set_forward_axis(obj, forward)
+        obj._init(view=view, forward_axis=forward)  # by object.__setattr__ (see values.slot_setters)
         return obj
 
     @property
@@ -226,7 +225,6 @@ _LOOK_AT_MAKE = _x.kernel_maker(
 _DEPTH_RANGES = {(-1.0, 1.0): (-1.0, 1.0), (0.0, 1.0): (0.0, 1.0), (1.0, 0.0): (1.0, 0.0)}
 
 
-_set_view, _set_forward_axis = slot_setters(Camera, "view", "forward_axis")
 _make_camera = _x.value_maker(Camera, ("view", "forward_axis"))  # one camera from its view, in C (None: not built)
 
 
@@ -259,13 +257,7 @@ class Projection(Frozen):
         if cls is Projection and _make_projection is not None:  # one C call
             return _make_projection(matrix, forward, depth_range, near, far, kind)  # type: ignore[no-any-return]
         obj = object.__new__(cls)
-        set_matrix, set_forward, set_depth, set_near, set_far, set_kind = _PROJECTION_SETTERS
-        set_matrix(obj, matrix)
-        set_forward(obj, forward)
-        set_depth(obj, depth_range)
-        set_near(obj, near)
-        set_far(obj, far)
-        set_kind(obj, kind)
+        obj._init(matrix=matrix, forward=forward, depth_range=depth_range, near=near, far=far, kind=kind)  # see values.slot_setters
         return obj
 
     @staticmethod
@@ -397,7 +389,6 @@ class Projection(Frozen):
         return Frustum(m, self.depth_range)
 
 
-_PROJECTION_SETTERS = slot_setters(Projection, "matrix", "forward", "depth_range", "near", "far", "kind")
 _make_projection = _x.value_maker(Projection, ("matrix", "forward", "depth_range", "near", "far", "kind"))  # one projection, in C (None: not built)
 
 

@@ -64,10 +64,13 @@ class Euler(Lazy):
         s, axes = parse_seq(seq)
         f = parse_frame(frame)
         c = finite_floats(angles, 3)
-        _set_seq(self, s)
-        _set_frame(self, f)
-        _set_axes(self, axes)
-        _set_degrees(self, _flag(degrees, "degrees"))
+        if c is not None:
+            _set_seq(self, s)
+            _set_frame(self, f)
+            _set_axes(self, axes)
+            _set_degrees(self, _flag(degrees, "degrees"))
+        else:  # a batch: by object.__setattr__ (see slot_setters)
+            self._init(seq=s, frame=f, _axes=axes, degrees=_flag(degrees, "degrees"))
         if degrees:
             self._store(_to_radians(angles))
             return
@@ -78,11 +81,15 @@ class Euler(Lazy):
     def _trusted(cls, angles: Any, seq: str, frame: str, degrees: bool = False) -> Euler:
         obj = object.__new__(cls)
         s, axes = parse_seq(seq)
-        obj._store(angles if type(angles) is tuple else readonly(angles))
-        _set_seq(obj, s)
-        _set_frame(obj, frame)
-        _set_axes(obj, axes)
-        _set_degrees(obj, degrees)
+        if type(angles) is tuple:
+            obj._store(angles)
+            _set_seq(obj, s)
+            _set_frame(obj, frame)
+            _set_axes(obj, axes)
+            _set_degrees(obj, degrees)
+        else:  # a batch: by object.__setattr__ (see slot_setters)
+            obj._store(readonly(angles))
+            obj._init(seq=s, frame=frame, _axes=axes, degrees=degrees)
         return obj
 
     @property

@@ -108,10 +108,11 @@ class Rotation(Lazy, ScipyMethods):
         obj = _new(cls)
         if type(wxyz) is tuple:  # one rotation's floats (the scalar path: as Lazy._store does, without the calls)
             _set_floats(obj, wxyz)
-        else:
+            _set_to(obj, to)
+            _set_frm(obj, frm)
+        else:  # a batch: by object.__setattr__ (see slot_setters)
             obj._store(readonly(wxyz))
-        _set_to(obj, to)
-        _set_frm(obj, frm)
+            obj._init(to=to, frm=frm)
         return obj
 
     @property

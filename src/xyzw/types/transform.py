@@ -107,11 +107,12 @@ class Transform(Lazy):
         obj = _new(cls)
         if type(matrix) is tuple:  # one transform's floats (as Lazy._store does, without the calls)
             _set_floats(obj, matrix)
-        else:
+            _set_kind(obj, kind)
+            _set_to(obj, to)
+            _set_frm(obj, frm)
+        else:  # a batch: by object.__setattr__ (see slot_setters)
             obj._store(readonly(matrix))
-        _set_kind(obj, kind)
-        _set_to(obj, to)
-        _set_frm(obj, frm)
+            obj._init(kind=kind, to=to, frm=frm)
         return obj
 
     @property

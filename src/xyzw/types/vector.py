@@ -91,7 +91,10 @@ class _Triple(Lazy):
                 return make(array, frame)  # type: ignore[no-any-return]
         obj = _new(cls)
         obj._store(array)
-        _set_frame(obj, frame)
+        if type(array) is tuple:
+            _set_frame(obj, frame)
+        else:  # a batch: by object.__setattr__ (see slot_setters)
+            obj._init(frame=frame)
         return obj
 
     @property

@@ -64,13 +64,7 @@ class Euler(Lazy):
         s, axes = parse_seq(seq)
         f = parse_frame(frame)
         c = finite_floats(angles, 3)
-        if c is not None:
-            _set_seq(self, s)
-            _set_frame(self, f)
-            _set_axes(self, axes)
-            _set_degrees(self, _flag(degrees, "degrees"))
-        else:  # a batch: by object.__setattr__ (see slot_setters)
-            self._init(seq=s, frame=f, _axes=axes, degrees=_flag(degrees, "degrees"))
+        _label(self, c is not None, s, f, axes, _flag(degrees, "degrees"))
         if degrees:
             self._store(_to_radians(angles))
             return
@@ -81,15 +75,9 @@ class Euler(Lazy):
     def _trusted(cls, angles: Any, seq: str, frame: str, degrees: bool = False) -> Euler:
         obj = object.__new__(cls)
         s, axes = parse_seq(seq)
-        if type(angles) is tuple:
-            obj._store(angles)
-            _set_seq(obj, s)
-            _set_frame(obj, frame)
-            _set_axes(obj, axes)
-            _set_degrees(obj, degrees)
-        else:  # a batch: by object.__setattr__ (see slot_setters)
-            obj._store(readonly(angles))
-            obj._init(seq=s, frame=frame, _axes=axes, degrees=degrees)
+        single = type(angles) is tuple
+        obj._store(angles if single else readonly(angles))
+        _label(obj, single, s, frame, axes, degrees)
         return obj
 
     @property
@@ -231,6 +219,18 @@ def wrap_angle(theta: Any) -> Any:
 
 
 _set_seq, _set_frame, _set_axes, _set_degrees = slot_setters(Euler, "seq", "frame", "_axes", "degrees")
+
+
+def _label(obj: Euler, single: bool, seq: str, frame: str, axes: tuple[int, int, int], degrees: bool) -> None:
+    """Set an Euler's sequence, frame, axes and unit: one value's by the slot setters, a batch's by
+    ``object.__setattr__`` (see :func:`xyzw.backend.values.slot_setters`)."""
+    if single:
+        _set_seq(obj, seq)
+        _set_frame(obj, frame)
+        _set_axes(obj, axes)
+        _set_degrees(obj, degrees)
+    else:
+        obj._init(seq=seq, frame=frame, _axes=axes, degrees=degrees)
 
 
 def _flag(value: Any, name: str) -> bool:

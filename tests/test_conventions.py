@@ -218,6 +218,20 @@ def test_euler_presets_and_gimbal_rule():
     assert e.angles[2] == 0.0 and e.to_rotation().allclose(locked)
 
 
+def test_davenport_second_angle_lies_in_minus_lambda_to_pi_minus_lambda():
+    rng = np.random.default_rng(5)
+    a = rng.uniform(-3, 3, (50, 3))
+    for lam in (0.0, 0.7, np.pi / 2, 2.5, np.pi, -0.7, -2.5):
+        n3 = [np.cos(lam), 0.0, np.sin(lam)]  # n₃·(n₁×n₂) = sin λ, n₃·n₁ = cos λ (sin π rounds to 1.2e-16: λ = π)
+        axes = np.array([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], n3])
+        r = xw.Rotation.from_davenport(axes, a, frame="extrinsic")
+        got = r.as_davenport(axes, frame="extrinsic")
+        mid = got[:, 1] if lam >= 0 else -got[:, 1]  # in [−|λ|, π − |λ|], negated where λ < 0
+        assert np.all((mid >= -abs(lam) - 1e-12) & (mid <= np.pi - abs(lam) + 1e-12)), (lam, got[:, 1])
+        assert np.all(np.abs(got[:, [0, 2]]) <= np.pi)
+        assert xw.Rotation.from_davenport(axes, got, frame="extrinsic").allclose(r, atol=1e-12)
+
+
 def test_sandwich_is_q_p_q_inverse_and_keeps_the_scalar_part():
     rng = np.random.default_rng(27)
     q, p = xw.Quaternion.from_wxyz(rng.standard_normal(4)), xw.Quaternion.from_wxyz(rng.standard_normal(4))

@@ -60,7 +60,7 @@ def slot_setters(cls: type, *names: str) -> tuple[Any, ...]:
     """The setters of ``cls``'s slots ``names``: building a value by them skips Frozen's ``__setattr__``
     (the scalar path makes one value per operation). A batch's slots are set by ``object.__setattr__``
     (``Frozen._init``) instead: torch.compile (torch 2.14) fails on a slot descriptor's ``__set__`` after a
-    graph break, and follows ``object.__setattr__``; for a batch the extra 35 ns do not count."""
+    graph break, and follows ``object.__setattr__``, whose slower call does not count against a batch's work."""
     found = []
     for name in names:
         owner = next(k for k in cls.__mro__ if name in vars(k))

@@ -73,8 +73,9 @@ class ScipyMethods:
         """The Davenport angles ``(..., 3)`` about ``axes`` ``(..., 3, 3)`` (see :meth:`from_davenport`; a batch
         of axis sets broadcasts with the rotations' batch); at gimbal lock the third is 0.
 
-        The first and third angles lie in [−π, π], the second in [−|λ|, π − |λ|], λ = atan2(n₃·(n₁×n₂), n₃·n₁)
-        the angle from the first axis to the third (scipy's ranges). A third axis along ±the first to within
+        The first and third angles lie in [−π, π], the second in [−|λ|, π − |λ|] where λ ≥ 0 and in
+        [−(π − |λ|), |λ|] where λ < 0, λ = atan2(n₃·(n₁×n₂), n₃·n₁) the angle from the first axis to the third
+        (scipy's angles; its documentation gives the first range for both). A third axis along ±the first to within
         rounding (|n₃·(n₁×n₂)| ≤ 8ε) counts as exactly so, λ = 0 or π: there scipy picks between the two sets
         of angles by the sign of the rounding error, and may give the other set."""
         from xyzw.arrays import davenport

@@ -199,6 +199,13 @@ def test_davenport_with_the_third_axis_along_the_first_takes_lambda_exactly(fram
         assert _angle(xw.Rotation.from_davenport(axes, got, frame=frame), R.to_scipy()) < 1e-13
 
 
+def test_davenport_axes_errors_give_the_expected_and_the_actual():
+    with pytest.raises(xw.XyzwError, match=r"\|cos\| ≤ 1e-07 .*got \|cos\| up to 0.707"):
+        xw.Rotation.identity().as_davenport([[1.0, 0, 0], [1, 1, 0], [0, 0, 1]], frame="intrinsic")
+    with pytest.raises(xw.XyzwError, match=r"non-zero vectors, got a zero one at index \(1,\)"):
+        xw.Rotation.from_davenport([[1.0, 0, 0], [0, 0, 0], [0, 0, 1]], [0.1, 0.2, 0.3], frame="extrinsic")
+
+
 def test_float32_in_float32_out():
     f = np.float32
     a, b = rng.normal(size=(6, 3)).astype(f), rng.normal(size=(6, 3)).astype(f)

@@ -31,10 +31,11 @@ def unit_axes(axes: Any, n: int | None = None) -> Any:
         raise ShapeError(f"Expected `axes` of shape {want}, got {np.shape(axes)}")
     norms = np.linalg.norm(a, axis=-1, keepdims=True)
     if np.any(norms == 0):
-        raise XyzwError("`axes` must be non-zero vectors")
+        raise XyzwError(f"`axes` must be non-zero vectors, got a zero one at index {tuple(int(i) for i in np.argwhere(norms[..., 0] == 0)[0])}")
     a = a / norms
-    if k > 1 and np.any(np.abs(np.sum(a[..., :-1, :] * a[..., 1:, :], axis=-1)) > _LOCK):
-        raise XyzwError("consecutive `axes` must be orthogonal")
+    dots = np.abs(np.sum(a[..., :-1, :] * a[..., 1:, :], axis=-1)) if k > 1 else np.zeros(1)
+    if np.any(dots > _LOCK):
+        raise XyzwError(f"consecutive `axes` must be orthogonal (|cos| ≤ {_LOCK:g} between unit axes), got |cos| up to {float(dots.max()):.3g}")
     return a
 
 

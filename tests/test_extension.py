@@ -1,7 +1,8 @@
 """The compiled extension (built from the kernels when xyzw is installed) against the Python path.
 
 Every signature of the catalogue: its loop over a batch gives the NumPy path's bits (float64 and float32,
-every stride pattern, one thread or several) where the kernel calls no libm function, and its function of
+every stride pattern, one thread or several) where the kernel calls no libm function but those whose NumPy
+loops the extension calls (``atan2``, ``tan``, ``exp``, ``log``: tools/generate_staged.py), and its function of
 one value gives the traced kernel's Python floats bit for bit where none is called, and within 4 ulps of
 the result's scale where one is (the C library's functions are Python's, except hypot, whose last bit then
 carries through the atan2 of Euler angles). The loader refuses what it was not built for, and the public operations find their loops.
@@ -27,6 +28,8 @@ BUILT = importlib.util.find_spec("xyzw._ext") is not None
 needs_extension = pytest.mark.skipif(not extension.available(), reason=f"the extension: {extension.status()}")
 
 LIBM = ("math.sin(", "math.cos(", "math.tan(", "math.exp(", "math.log(", "math.atan2(", "math.hypot(", " ** ")
+# the functions a batch loop computes with NumPy's own loops, a block of elements at a time
+STAGED = ("math.tan(", "math.exp(", "math.log(", "math.atan2(")
 
 
 def test_the_extension_is_used_wherever_it_was_built():
@@ -42,7 +45,8 @@ def _kernel(e):
     return getattr(importlib.import_module(mod), name)
 
 
-def _calls_libm(e):
+def _calls_libm(e, but=()):
+    """Whether the traced kernel calls a libm function other than those in ``but``."""
     k = _kernel(e)
     n_pos = len(e.widths)
     static, dyn = dict(e.static), e.dyn
@@ -51,7 +55,7 @@ def _calls_libm(e):
         return k(*xs[:n_pos], **static, **dict(zip(dyn, xs[n_pos:], strict=True)))
 
     prog, _, _ = trace(wrapped, (*e.widths, *(1,) * len(dyn)), (*(False,) * n_pos, *(True,) * len(dyn)), {})
-    return any(f in line for line in prog.lines for f in LIBM)
+    return any(f in line for line in prog.lines for f in LIBM if f not in but)
 
 
 def _inputs(e, n, rng):
@@ -111,7 +115,8 @@ def test_every_loop_gives_the_numpy_paths_numbers(e):
     arrays, numbers = _inputs(e, 257, rng)
     want = _numpy_path(e, arrays, numbers)
     got = _loop(e, arrays, numbers)
-    if _calls_libm(e):  # the C library's functions against NumPy's
+    libm = _calls_libm(e, but=STAGED)
+    if libm:  # the C library's sin and cos against NumPy's
         np.testing.assert_allclose(got, want, rtol=1e-13, atol=1e-13)
     else:
         np.testing.assert_array_equal(got, want)
@@ -120,7 +125,7 @@ def test_every_loop_gives_the_numpy_paths_numbers(e):
     a32 = [a.astype(np.float32) for a in arrays]
     want32 = _numpy_path(e, a32, numbers).astype(np.float32)
     got32 = _loop(e, a32, numbers, dtype=np.float32)
-    if _calls_libm(e):
+    if libm:
         np.testing.assert_allclose(got32, want32, rtol=1e-6, atol=1e-6)
     else:
         np.testing.assert_array_equal(got32, want32)
@@ -171,7 +176,10 @@ def test_every_loop_gives_the_numpy_paths_numbers_at_singular_points(e):
     a, numbers = _singular(e, np.random.default_rng(5))
     want = _numpy_path(e, [a], numbers)
     got = _loop(e, [a], numbers)
-    np.testing.assert_allclose(got, want, rtol=1e-13, atol=1e-13)
+    if _calls_libm(e, but=STAGED):
+        np.testing.assert_allclose(got, want, rtol=1e-13, atol=1e-13)
+    else:  # the rarer side of a select reads the same NumPy loop's result
+        np.testing.assert_array_equal(got, want)
     for i in range(a.shape[0]):  # the function of one value takes the same sides
         floats = [float(x) for x in a[i]] + [float(x[i]) for x in numbers]
         one = extension.scalar(e.kernel, e.widths, dict(e.static), e.dyn)(*floats)
@@ -514,3 +522,18 @@ def test_a_loop_with_constant_outputs_finds_an_overflow_in_any_block(n, at):
         T @ T
     m[at, :3, 3] = 1.0
     assert np.isfinite(np.asarray((xw.Transform.from_matrix(m) @ xw.Transform.from_matrix(m)).matrix)).all()
+
+
+@needs_extension
+def test_the_loops_call_numpys_own_loops_for_atan2_tan_exp_and_log():
+    # where they are found, a batch's atan2 (tan, exp, log) are NumPy's bits: SVML's where NumPy has it
+    assert extension._EXT.STAGED_FROM_NUMPY == ("arctan2", "tan", "exp", "log")
+    rng = np.random.default_rng(3)
+    q = rng.standard_normal((1000, 4))
+    q /= np.linalg.norm(q, axis=-1, keepdims=True)
+    got = xw.Rotation.from_quat_wxyz(q).as_euler("ZYX", frame="intrinsic").angles
+    w, x, y, z = q.T
+    # the ZYX middle angle as the kernel writes it: 2 atan2(h_cd - h_ab, h_cd + h_ab), one np.arctan2 call
+    a, b, c, d = w - y, x + z, y + w, z - x
+    h_cd, h_ab = np.sqrt(c * c + d * d), np.sqrt(a * a + b * b)
+    np.testing.assert_array_equal(got[:, 1], 2 * np.arctan2(h_cd - h_ab, h_cd + h_ab))

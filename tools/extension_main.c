@@ -13,6 +13,8 @@
 #define NPY_NO_DEPRECATED_API NPY_1_7_API_VERSION
 #include <numpy/arrayobject.h>
 #include <numpy/arrayscalars.h>
+#include <numpy/ufuncobject.h>
+#include <math.h>
 
 #if defined(_WIN32)
 #include <windows.h>
@@ -23,6 +25,8 @@
 typedef int (*xyzw_loop)(void *const *p, const int64_t *st, void *out, int64_t lo, int64_t hi);
 
 /*DECLS*/
+
+/*STAGED*/
 
 #define MAX_IN /*MAX_IN*/
 #define N_ENTRIES /*N_ENTRIES*/
@@ -300,6 +304,10 @@ PyMODINIT_FUNC PyInit__ext(void) {
     Py_INCREF(&StorageType);
     if (PyModule_AddObject(m, "Storage", (PyObject *)&StorageType) < 0) {
         Py_DECREF(&StorageType);
+        Py_DECREF(m);
+        return NULL;
+    }
+    if (xyzw_find_numpy_loops(m) < 0) {
         Py_DECREF(m);
         return NULL;
     }

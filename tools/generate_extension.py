@@ -12,14 +12,17 @@ code, which becomes C twice over:
 Where one side of a select needs assignments of its own that call the C library, they run in a branch, only
 where that side is chosen (:func:`_block`); every value that is used comes from the same operations.
 
-Only loops with enough arithmetic for each number they move are left to the compiler's vectoriser
-(:func:`vectorised`, in ``_ext_vector.c``); the others are compiled without it (``setup.py``), test their
-outputs for inf and NaN a block at a time, and run four elements at a time in the lanes of a vector where
-they do enough arithmetic (:mod:`generate_lanes`). No choice changes an operation, so none changes a bit.
+A loop that calls ``atan2``, ``tan``, ``exp`` or ``log`` runs each block of elements in passes, with NumPy's
+own loops of those functions between them (:mod:`generate_staged`): the NumPy path's bits, and NumPy's
+vectorised functions where it has them. Those passes, and the loops with enough arithmetic for each number
+they move, are left to the compiler's vectoriser (:func:`vectorised`, in ``_ext_vector.c``); the others are
+compiled without it (``setup.py``), test their outputs for inf and NaN a block at a time, and run four
+elements at a time in the lanes of a vector where they do enough arithmetic (:mod:`generate_lanes`). No choice changes an operation, so none changes a bit.
 
 The C is compiled without floating-point contraction (``-ffp-contract=off``) and without fast-math, so each
 ``+ - * /`` and ``sqrt`` rounds as it does on Python floats and NumPy arrays; ``sin``, ``atan2`` and the
-other functions are the C library's, as Python's ``math`` module calls them.
+other functions of one value are the C library's, as Python's ``math`` module calls them; a batch's
+``sin`` and ``cos`` are too.
 
     python tools/generate_extension.py OUT_DIR      # writes OUT_DIR/_ext*.c
 """
@@ -41,6 +44,9 @@ sys.path.insert(0, str(ROOT / "tools"))
 
 from generate_lanes import PRELUDE as LANES_PRELUDE  # noqa: E402
 from generate_lanes import lanes_source, worth_lanes  # noqa: E402
+from generate_staged import STAGE, buffers, final_lines, passes, plan  # noqa: E402
+from generate_staged import prelude as staged_prelude  # noqa: E402
+from generate_staged import table as staged_table  # noqa: E402
 
 from xyzw.backend.extension import signature, source_hash, source_stamps  # noqa: E402
 from xyzw.backend.trace import Tracer, literal, trace  # noqa: E402
@@ -284,6 +290,7 @@ def loop_source(i: int, t: Traced, ctype: str, vector: bool) -> str:
         if not boolean and ref[0] in "ta":  # a traced value (a literal is finite)
             finite.append(m)
     fn = f"body_{i}_{suffix}"
+    staged = None if vector else plan(t.lines)
     lanes = None if vector or any(_COSTLY.search(line) for line in t.lines) or not worth_lanes(t) else lanes_source(i, t, ctype)
     # a vectorised loop's flag has the outputs' type, which keeps it vectorisable; a scalar loop's is an int
     head = (
@@ -295,6 +302,18 @@ def loop_source(i: int, t: Traced, ctype: str, vector: bool) -> str:
             body += [f"const {ctype} nf = {' + '.join(f'(o{m} - o{m})' for m in finite)};", "bad = nf != nf ? 1 : bad;"]
         inner = "".join(f"        {s}\n" for s in body)
         src = f"{head}    for (int64_t k = lo; k < hi; k++) {{\n{inner}    }}\n    return bad != 0;\n}}\n\n"
+    elif staged is not None:  # passes over each block, NumPy's loops for the costlier calls between them
+        check = f"        bad |= xyzw_nonfinite_{suffix}(out + {width} * b, {width} * (e - b));\n" if finite else ""
+        final = Traced(t.sig, final_lines(staged), t.booleans, t.in_names, t.n_arrays, t.refs, t.flags, t.single, t.finite)
+        loads = body[: sum(len(c) for c in t.in_names)]
+        rest = [*statements(final), *body[len(loads) + len(statements(t)) :]]
+        src = f"{head}" + "".join(f"    {s}\n" for s in buffers(staged))
+        src += f"    for (int64_t b = lo; b < hi; b += {STAGE}) {{\n        const int64_t e = hi - b > {STAGE} ? b + {STAGE} : hi;\n"
+        for stmts, calls in [*passes(staged, t.booleans, c_expr), (rest, [])]:
+            inner = "".join(f"            {s}\n" for s in [*loads, *stmts])
+            src += f"        for (int64_t k = b; k < e; k++) {{\n            const int64_t j = k - b;\n{inner}        }}\n"
+            src += "".join(f"        {c}\n" for c in calls)
+        src += f"{check}    }}\n    return bad;\n}}\n\n"
     else:
         # the other outputs are flags (0 or 1) and finite literals (trace_entry refuses others), so one pass
         # over the whole block finds what a test of the numbers' columns would, and it vectorises
@@ -407,10 +426,11 @@ PyObject *xyzw_overflow(int entry);
 
 def part_source(items: list[tuple[int, Traced]], vector: bool = False) -> str:
     """A C file of the entries ``items``, their loops all vectorised or all scalar (:func:`vectorised`)."""
-    src = [PRELUDE] if vector else [PRELUDE, LANES_PRELUDE]
+    src = [PRELUDE, staged_prelude()] if vector else [PRELUDE, LANES_PRELUDE, staged_prelude()]
     for i, t in items:
-        src.append(loop_source(i, t, "double", vector))
-        src.append(loop_source(i, t, "float", vector))
+        per_element = vector and plan(t.lines) is None  # a staged loop's passes are vectorised, it is not
+        src.append(loop_source(i, t, "double", per_element))
+        src.append(loop_source(i, t, "float", per_element))
         src.append(scalar_source(i, t))
         loops = []
         for suffix in ("f64", "f32"):
@@ -441,6 +461,7 @@ def main_source(traced: list[Traced], files: tuple[str, ...], digest: str) -> st
     template = (here / "extension_main.c").read_text().replace("/*VALUE_TYPES*/", parts)
     return (
         template.replace("/*DECLS*/", decls)
+        .replace("/*STAGED*/", staged_table())
         .replace("/*ENTRIES*/", entries)
         .replace("/*COMPUTES*/", computes)
         .replace("/*METHODS*/", methods)
@@ -468,7 +489,8 @@ def generate(out_dir: Path) -> list[Path]:
     files = catalogue.source_files()
     digest = source_hash(files)
     out_dir.mkdir(parents=True, exist_ok=True)
-    vector = [vectorised(t) for t in traced]
+    # a staged loop's passes call nothing, and vectorise: the compiler is left to them
+    vector = [vectorised(t) or plan(t.lines) is not None for t in traced]
     items = [it for it in enumerate(traced) if not vector[it[0]]]
     paths = []
     # the long kernels spread over the parts, so that they compile in about the same time

@@ -146,7 +146,7 @@ def rotation_check(m: M) -> tuple[Any, Any]:
     d = det(m, 3)
     worst = None
     for i in range(3):
-        for j in range(3):
+        for j in range(i, 3):  # MᵀM is symmetric, and each product rounds alike either way round
             g = m[i] * m[j] + m[3 + i] * m[3 + j] + m[6 + i] * m[6 + j] - (1.0 if i == j else 0.0)
             e = num.abs(g)
             worst = e if worst is None else num.maximum(worst, e)

@@ -1,0 +1,185 @@
+"""A block at a time: NumPy's own loops for the C library's costlier functions, for :mod:`generate_extension`.
+
+A scalar loop that calls ``atan2``, ``tan``, ``exp`` or ``log`` runs each block of elements in passes. A pass
+computes, for every element of the block, the arguments of the calls whose arguments are ready (into
+buffers), then each such call runs over the whole block through the loop of NumPy's ufunc (``np.arctan2``,
+``np.tan``, ``np.exp``, ``np.log``), which the extension finds when it is imported (``extension_main.c``);
+the next pass reads the results. A last pass computes the outputs, each call's value read from its buffer.
+
+NumPy's loops are where a NumPy build has vectorised code for these functions (SVML's on AVX-512), and they
+are the functions that the NumPy path calls: so a loop gives the NumPy path's bits for them, wherever NumPy
+runs, and the C library's where NumPy calls the C library. A call that one side of a select needs runs over
+the whole block, as the NumPy path runs it over the whole array; the select then takes the same value.
+``sin`` and ``cos`` stay the C library's (one ``sincos`` call): NumPy's float64 loops of them are not faster.
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass
+from typing import Any
+
+# the functions staged, with the NumPy ufunc whose float64 loop computes each, and its number of inputs
+FUNCTIONS = {"atan2": ("arctan2", 2), "tan": ("tan", 1), "exp": ("exp", 1), "log": ("log", 1)}
+STAGE = 256  # elements per block: a call's buffers stay in the first-level cache
+
+_NAME = re.compile(r"\bt\d+\b")
+_CALL = re.compile(r"math\.(\w+)\((.*)\)")
+
+
+@dataclass
+class Plan:
+    parsed: list[tuple[str, str]]
+    calls: dict[int, tuple[str, list[str]]]  # statement -> (function, arguments)
+    levels: dict[int, int]  # statement of a call -> the pass that computes its arguments
+
+
+def plan(lines: list[str]) -> Plan | None:
+    """The passes of a traced kernel: each call's pass is the first in which all its arguments are ready."""
+    parsed = [(name, expr) for name, expr in (line.split(" = ", 1) for line in lines)]
+    index = {name: i for i, (name, _) in enumerate(parsed)}
+    calls: dict[int, tuple[str, list[str]]] = {}
+    for i, (_, expr) in enumerate(parsed):
+        m = _CALL.fullmatch(expr)
+        if m and m.group(1) in FUNCTIONS:
+            calls[i] = (m.group(1), m.group(2).split(", "))
+    if not calls:
+        return None
+    ready: list[int] = []  # per statement: the first pass that can compute it
+    levels = {}
+    for i, (_, expr) in enumerate(parsed):
+        at = max((ready[index[r]] for r in _NAME.findall(expr)), default=0)
+        if i in calls:
+            levels[i] = at
+            at += 1  # its value is read from its buffer from the next pass on
+        ready.append(at)
+    return Plan(parsed, calls, levels)
+
+
+def final_lines(p: Plan) -> list[str]:
+    """The kernel's assignments with each staged call read from its buffer (for the last pass)."""
+    return [f"{name} = R{i}[j]" if i in p.calls else f"{name} = {expr}" for i, (name, expr) in enumerate(p.parsed)]
+
+
+def buffers(p: Plan) -> list[str]:
+    out = []
+    for i, (_, args) in p.calls.items():
+        out += [f"double A{i}_{m}[{STAGE}];" for m in range(len(args))] + [f"double R{i}[{STAGE}];"]
+    return out
+
+
+def passes(p: Plan, booleans: list[bool], c_expr: Any) -> list[tuple[list[str], list[str]]]:
+    """Per pass before the last: the statements of one element (buffer writes included), then the calls."""
+    index = {name: i for i, (name, _) in enumerate(p.parsed)}
+    out = []
+    for level in range(max(p.levels.values()) + 1):
+        mine = [i for i, lv in p.levels.items() if lv == level]
+        needed: set[int] = set()
+        todo = [r for i in mine for a in p.calls[i][1] for r in _NAME.findall(a)]
+        while todo:
+            k = index[todo.pop()]
+            if k not in needed:
+                needed.add(k)
+                if k not in p.calls:  # a staged value is read, not recomputed
+                    todo += _NAME.findall(p.parsed[k][1])
+        body = []
+        for k in sorted(needed):
+            name, expr = p.parsed[k]
+            kind = "int" if booleans[k] else "double"
+            body.append(f"const {kind} {name} = {f'R{k}[j]' if k in p.calls else c_expr(expr)};")
+        for i in mine:
+            body += [f"A{i}_{m}[j] = {c_expr(a)};" for m, a in enumerate(p.calls[i][1])]
+        calls = []
+        for i in mine:
+            fn, args = p.calls[i]
+            ins = "".join(f"A{i}_{m}, " for m in range(len(args)))
+            calls.append(f"xyzw_staged_{len(args)}(XYZW_STAGED_{fn.upper()}, {ins}R{i}, e - b);")
+        out.append((body, calls))
+    return out
+
+
+def prelude() -> str:
+    """Declarations for the parts: the table of loops (filled in by ``extension_main.c``) and its calls."""
+    names = "".join(f"#define XYZW_STAGED_{fn.upper()} {k}\n" for k, fn in enumerate(FUNCTIONS))
+    return (
+        "\n/* NumPy's loops of the staged functions (tools/generate_staged.py), found when the module is imported */\n"
+        "typedef void (*xyzw_ufunc_loop)(char **args, const Py_intptr_t *n, const Py_intptr_t *steps, void *data);\n"
+        "typedef struct { xyzw_ufunc_loop fn; void *data; } xyzw_staged_t;\n"
+        f"extern xyzw_staged_t xyzw_staged[{len(FUNCTIONS)}];\n{names}"
+        "static XYZW_INLINE void xyzw_staged_1(int f, const double *x, double *out, int64_t n) {\n"
+        "    char *args[2] = {(char *)x, (char *)out};\n"
+        "    const Py_intptr_t len = (Py_intptr_t)n, steps[2] = {sizeof(double), sizeof(double)};\n"
+        "    xyzw_staged[f].fn(args, &len, steps, xyzw_staged[f].data);\n}\n"
+        "static XYZW_INLINE void xyzw_staged_2(int f, const double *x, const double *y, double *out, int64_t n) {\n"
+        "    char *args[3] = {(char *)x, (char *)y, (char *)out};\n"
+        "    const Py_intptr_t len = (Py_intptr_t)n, steps[3] = {sizeof(double), sizeof(double), sizeof(double)};\n"
+        "    xyzw_staged[f].fn(args, &len, steps, xyzw_staged[f].data);\n}\n"
+    )
+
+
+def table() -> str:
+    """For ``extension_main.c``: the table, first holding loops of the C library's functions (what a NumPy
+    without a loop of its own would call), and ``xyzw_find_numpy_loops``, which puts NumPy's in their place."""
+    src = [
+        "/* the staged functions' loops (tools/generate_staged.py): the C library's until NumPy's are found */\n"
+        "typedef void (*xyzw_ufunc_loop)(char **args, const npy_intp *n, const npy_intp *steps, void *data);\n"
+        "typedef struct { xyzw_ufunc_loop fn; void *data; } xyzw_staged_t;\n"
+    ]
+    for fn, (_, nin) in FUNCTIONS.items():
+        ins = ", ".join(f"((const double *)a[{m}])[i]" for m in range(nin))
+        src.append(
+            f"static void xyzw_libm_{fn}(char **a, const npy_intp *n, const npy_intp *s, void *d) {{\n"
+            f"    (void)s, (void)d;\n    for (npy_intp i = 0; i < n[0]; i++) ((double *)a[{nin}])[i] = {fn}({ins});\n}}\n"
+        )
+    rows = ", ".join(f"{{xyzw_libm_{fn}, NULL}}" for fn in FUNCTIONS)
+    src.append(f"xyzw_staged_t xyzw_staged[{len(FUNCTIONS)}] = {{{rows}}};\n")
+    names = ", ".join(f'{{"{np_name}", {nin}}}' for np_name, nin in FUNCTIONS.values())
+    src.append(f"static const struct {{ const char *name; int nin; }} STAGED_UFUNCS[{len(FUNCTIONS)}] = {{{names}}};\n" + _FIND)
+    return "".join(src)
+
+
+_FIND = r"""
+/* each staged function's float64 loop from NumPy's ufunc (the public PyUFuncObject's table of loops); the
+   module's STAGED_FROM_NUMPY names the ufuncs whose loops were found */
+static int xyzw_find_numpy_loops(PyObject *m) {
+    PyObject *np = PyImport_ImportModule("numpy");
+    if (np == NULL) return -1;
+    PyObject *add = PyObject_GetAttrString(np, "add"), *found = PyList_New(0);
+    if (add == NULL || found == NULL) { Py_XDECREF(add); Py_XDECREF(found); Py_DECREF(np); return -1; }
+    for (int f = 0; f < (int)(sizeof STAGED_UFUNCS / sizeof STAGED_UFUNCS[0]); f++) {
+        PyObject *u = PyObject_GetAttrString(np, STAGED_UFUNCS[f].name);
+        if (u == NULL) { PyErr_Clear(); continue; }
+        if (Py_TYPE(u) == Py_TYPE(add)) { /* a numpy.ufunc */
+            const PyUFuncObject *uf = (const PyUFuncObject *)u;
+            for (int i = 0; uf->nin == STAGED_UFUNCS[f].nin && uf->nout == 1 && i < uf->ntypes; i++) {
+                int all_double = 1;
+                for (int j = 0; j < uf->nargs; j++) all_double &= uf->types[i * uf->nargs + j] == NPY_DOUBLE;
+                if (all_double && uf->functions[i] != NULL) {
+                    xyzw_staged[f].fn = (xyzw_ufunc_loop)uf->functions[i];
+                    xyzw_staged[f].data = uf->data != NULL ? uf->data[i] : NULL;
+                    PyObject *name = PyUnicode_FromString(STAGED_UFUNCS[f].name);
+                    if (name == NULL || PyList_Append(found, name) < 0) { Py_XDECREF(name); Py_DECREF(u); goto fail; }
+                    Py_DECREF(name);
+                    break;
+                }
+            }
+        }
+        Py_DECREF(u);
+    }
+    Py_DECREF(add);
+    Py_DECREF(np);
+    PyObject *names = PyList_AsTuple(found);
+    Py_DECREF(found);
+    if (names == NULL) return -1;
+    if (PyModule_AddObject(m, "STAGED_FROM_NUMPY", names) < 0) {
+        Py_DECREF(names);
+        return -1;
+    }
+    return 0;
+fail:
+    Py_DECREF(add);
+    Py_DECREF(found);
+    Py_DECREF(np);
+    return -1;
+}
+"""

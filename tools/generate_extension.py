@@ -136,6 +136,24 @@ _COSTLY = re.compile(r"\bmath\.(?!sqrt\(|fabs\(|floor\(|ceil\(|copysign\()\w+\(|
 def statements(t: Traced) -> list[str]:
     """The kernel's assignments as C, the ones that only one side of a select needs moved into a branch of it
     where they call the C library (:func:`_block`); the same operations on every value that is used."""
+    parsed, index, users = _parse(t)
+    return _block(list(range(len(parsed))), parsed, index, users, t.booleans, _value_numbers(parsed))
+
+
+def sides(t: Traced) -> dict[int, tuple[str, bool]]:
+    """Per assignment that :func:`statements` runs in a branch of an outermost select: the select's condition
+    and the side (True for the condition's) whose value needs it."""
+    parsed, index, users = _parse(t)
+    members = list(range(len(parsed)))
+    out = {}
+    for at, (cone_a, cone_b) in _branches(members, parsed, index, users, _value_numbers(parsed))[1].items():
+        c = _select(parsed[at][1])[0]  # type: ignore[index]
+        out |= {i: (c, True) for i in cone_a} | {i: (c, False) for i in cone_b}
+    return out
+
+
+def _parse(t: Traced) -> tuple[list[tuple[str, str]], dict[str, int], list[list[int]]]:
+    """The assignments as (name, expression), each name's index, and each assignment's users (-1: an output)."""
     parsed = []
     for line in t.lines:
         name, expr = line.split(" = ", 1)
@@ -148,7 +166,7 @@ def statements(t: Traced) -> list[str]:
     for ref in t.refs:  # an output is needed whatever the selects choose
         if ref in index:
             users[index[ref]].append(-1)
-    return _block(list(range(len(parsed))), parsed, index, users, t.booleans, _value_numbers(parsed))
+    return parsed, index, users
 
 
 def _select(expr: str) -> tuple[str, str, str] | None:
@@ -213,11 +231,10 @@ def _value_numbers(parsed: list[tuple[str, str]]) -> tuple[list[str], dict[str, 
     return keys, first
 
 
-def _block(members: list[int], parsed: list[tuple[str, str]], index: dict[str, int], users: list[list[int]],
-           booleans: list[bool], numbers: tuple[list[str], dict[str, str]]) -> list[str]:  # fmt: skip
-    """C for the assignments ``members`` (in order). A select whose side needs assignments that nothing else
-    needs, one of them a call into the C library, becomes an ``if``: those assignments run only where that
-    side is chosen (at a gimbal lock, a tiny angle, a zero norm), which gives the same bits."""
+def _branches(members: list[int], parsed: list[tuple[str, str]], index: dict[str, int], users: list[list[int]],
+              numbers: tuple[list[str], dict[str, str]]) -> tuple[set[int], dict[int, tuple[set[int], set[int]]]]:  # fmt: skip
+    """The selects among ``members`` that become an ``if`` (:func:`_block`), each with the assignments that only
+    its sides need, and the members left outside every branch."""
     free = set(members)
     branches: dict[int, tuple[set[int], set[int]]] = {}
     for at in reversed(members):  # the outermost select first: a side's cone may hold selects of its own
@@ -230,6 +247,15 @@ def _block(members: list[int], parsed: list[tuple[str, str]], index: dict[str, i
         if _worth_a_branch(cone_a | cone_b, parsed, free, numbers):
             branches[at] = (cone_a, cone_b)
             free -= cone_a | cone_b
+    return free, branches
+
+
+def _block(members: list[int], parsed: list[tuple[str, str]], index: dict[str, int], users: list[list[int]],
+           booleans: list[bool], numbers: tuple[list[str], dict[str, str]]) -> list[str]:  # fmt: skip
+    """C for the assignments ``members`` (in order). A select whose side needs assignments that nothing else
+    needs, one of them a call into the C library, becomes an ``if``: those assignments run only where that
+    side is chosen (at a gimbal lock, a tiny angle, a zero norm), which gives the same bits."""
+    free, branches = _branches(members, parsed, index, users, numbers)
     out = []
     for i in members:
         if i not in free:
@@ -290,7 +316,7 @@ def loop_source(i: int, t: Traced, ctype: str, vector: bool) -> str:
         if not boolean and ref[0] in "ta":  # a traced value (a literal is finite)
             finite.append(m)
     fn = f"body_{i}_{suffix}"
-    staged = None if vector else plan(t.lines)
+    staged = None if vector else plan(t.lines, sides(t))
     lanes = None if vector or any(_COSTLY.search(line) for line in t.lines) or not worth_lanes(t) else lanes_source(i, t, ctype)
     # a vectorised loop's flag has the outputs' type, which keeps it vectorisable; a scalar loop's is an int
     head = (
@@ -306,13 +332,12 @@ def loop_source(i: int, t: Traced, ctype: str, vector: bool) -> str:
         check = f"        bad |= xyzw_nonfinite_{suffix}(out + {width} * b, {width} * (e - b));\n" if finite else ""
         final = Traced(t.sig, final_lines(staged), t.booleans, t.in_names, t.n_arrays, t.refs, t.flags, t.single, t.finite)
         loads = body[: sum(len(c) for c in t.in_names)]
-        rest = [*statements(final), *body[len(loads) + len(statements(t)) :]]
+        last = [*loads, *statements(final), *body[len(loads) + len(statements(t)) :]]
         src = f"{head}" + "".join(f"    {s}\n" for s in buffers(staged))
         src += f"    for (int64_t b = lo; b < hi; b += {STAGE}) {{\n        const int64_t e = hi - b > {STAGE} ? b + {STAGE} : hi;\n"
-        for stmts, calls in [*passes(staged, t.booleans, c_expr), (rest, [])]:
-            inner = "".join(f"            {s}\n" for s in [*loads, *stmts])
-            src += f"        for (int64_t k = b; k < e; k++) {{\n            const int64_t j = k - b;\n{inner}        }}\n"
-            src += "".join(f"        {c}\n" for c in calls)
+        src += passes(staged, t.booleans, c_expr, loads)
+        inner = "".join(f"            {s}\n" for s in last)
+        src += f"        for (int64_t k = b; k < e; k++) {{\n            const int64_t j = k - b;\n{inner}        }}\n"
         src += f"{check}    }}\n    return bad;\n}}\n\n"
     else:
         # the other outputs are flags (0 or 1) and finite literals (trace_entry refuses others), so one pass
@@ -428,7 +453,7 @@ def part_source(items: list[tuple[int, Traced]], vector: bool = False) -> str:
     """A C file of the entries ``items``, their loops all vectorised or all scalar (:func:`vectorised`)."""
     src = [PRELUDE, staged_prelude()] if vector else [PRELUDE, LANES_PRELUDE, staged_prelude()]
     for i, t in items:
-        per_element = vector and plan(t.lines) is None  # a staged loop's passes are vectorised, it is not
+        per_element = vector and plan(t.lines, {}) is None  # a staged loop's passes are vectorised, it is not
         src.append(loop_source(i, t, "double", per_element))
         src.append(loop_source(i, t, "float", per_element))
         src.append(scalar_source(i, t))
@@ -490,7 +515,7 @@ def generate(out_dir: Path) -> list[Path]:
     digest = source_hash(files)
     out_dir.mkdir(parents=True, exist_ok=True)
     # a staged loop's passes call nothing, and vectorise: the compiler is left to them
-    vector = [vectorised(t) or plan(t.lines) is not None for t in traced]
+    vector = [vectorised(t) or plan(t.lines, {}) is not None for t in traced]
     items = [it for it in enumerate(traced) if not vector[it[0]]]
     paths = []
     # the long kernels spread over the parts, so that they compile in about the same time

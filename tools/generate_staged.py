@@ -32,10 +32,13 @@ class Plan:
     parsed: list[tuple[str, str]]
     calls: dict[int, tuple[str, list[str]]]  # statement -> (function, arguments)
     levels: dict[int, int]  # statement of a call -> the pass that computes its arguments
+    needs: dict[int, tuple[str, bool]]  # a call that only one side of a select needs -> (condition, side)
 
 
-def plan(lines: list[str]) -> Plan | None:
-    """The passes of a traced kernel: each call's pass is the first in which all its arguments are ready."""
+def plan(lines: list[str], sides: dict[int, tuple[str, bool]]) -> Plan | None:
+    """The passes of a traced kernel: each call's pass is the first in which all its arguments are ready.
+    ``sides`` names the assignments that only one side of a select needs (``generate_extension.sides``): a
+    call among them whose select's condition is ready in its pass runs only for a block that chooses it."""
     parsed = [(name, expr) for name, expr in (line.split(" = ", 1) for line in lines)]
     index = {name: i for i, (name, _) in enumerate(parsed)}
     calls: dict[int, tuple[str, list[str]]] = {}
@@ -53,7 +56,8 @@ def plan(lines: list[str]) -> Plan | None:
             levels[i] = at
             at += 1  # its value is read from its buffer from the next pass on
         ready.append(at)
-    return Plan(parsed, calls, levels)
+    needs = {i: sides[i] for i in calls if i in sides and ready[index[sides[i][0]]] <= levels[i]}
+    return Plan(parsed, calls, levels, needs)
 
 
 def final_lines(p: Plan) -> list[str]:
@@ -62,40 +66,67 @@ def final_lines(p: Plan) -> list[str]:
 
 
 def buffers(p: Plan) -> list[str]:
+    """The buffers of a block's arguments and results. A call that a block may skip leaves its results as
+    they were, which the selects then do not choose: they start as zeros, never unset memory."""
     out = []
     for i, (_, args) in p.calls.items():
-        out += [f"double A{i}_{m}[{STAGE}];" for m in range(len(args))] + [f"double R{i}[{STAGE}];"]
+        out += [f"double A{i}_{m}[{STAGE}];" for m in range(len(args))]
+        out.append(f"double R{i}[{STAGE}]{' = {0}' if i in p.needs else ''};")
     return out
 
 
-def passes(p: Plan, booleans: list[bool], c_expr: Any) -> list[tuple[list[str], list[str]]]:
-    """Per pass before the last: the statements of one element (buffer writes included), then the calls."""
+def passes(p: Plan, booleans: list[bool], c_expr: Any, loads: list[str]) -> str:
+    """The C of every pass before the last, inside the loop over blocks (elements ``b`` to ``e``): per pass,
+    a loop that computes the arguments of its calls into their buffers, then the calls. Where every call of
+    a pass runs for one side of a select only, a first loop finds whether any element of the block chooses
+    that side, and the block skips the pass where none does (the rarer side: a gimbal lock, a tiny angle)."""
     index = {name: i for i, (name, _) in enumerate(p.parsed)}
-    out = []
-    for level in range(max(p.levels.values()) + 1):
-        mine = [i for i, lv in p.levels.items() if lv == level]
+
+    def closure(names: list[str]) -> list[str]:
         needed: set[int] = set()
-        todo = [r for i in mine for a in p.calls[i][1] for r in _NAME.findall(a)]
+        todo = list(names)
         while todo:
             k = index[todo.pop()]
             if k not in needed:
                 needed.add(k)
                 if k not in p.calls:  # a staged value is read, not recomputed
                     todo += _NAME.findall(p.parsed[k][1])
-        body = []
+        out = []
         for k in sorted(needed):
             name, expr = p.parsed[k]
-            kind = "int" if booleans[k] else "double"
-            body.append(f"const {kind} {name} = {f'R{k}[j]' if k in p.calls else c_expr(expr)};")
-        for i in mine:
-            body += [f"A{i}_{m}[j] = {c_expr(a)};" for m, a in enumerate(p.calls[i][1])]
+            out.append(f"const {'int' if booleans[k] else 'double'} {name} = {f'R{k}[j]' if k in p.calls else c_expr(expr)};")
+        return out
+
+    def loop(stmts: list[str], pad: str) -> str:
+        inner = "".join(f"{pad}    {s}\n" for s in [*loads, *stmts])
+        return f"{pad}for (int64_t k = b; k < e; k++) {{\n{pad}    const int64_t j = k - b;\n{inner}{pad}}}\n"
+
+    def flag(i: int) -> str:
+        c, side = p.needs[i]
+        return f"need{i} |= {c if side else '!' + c};"
+
+    src = ""
+    for level in range(max(p.levels.values()) + 1):
+        mine = [i for i, lv in p.levels.items() if lv == level]
+        args = [r for i in mine for a in p.calls[i][1] for r in _NAME.findall(a)]
+        stores = [f"A{i}_{m}[j] = {c_expr(a)};" for i in mine for m, a in enumerate(p.calls[i][1])]
         calls = []
         for i in mine:
-            fn, args = p.calls[i]
-            ins = "".join(f"A{i}_{m}, " for m in range(len(args)))
-            calls.append(f"xyzw_staged_{len(args)}(XYZW_STAGED_{fn.upper()}, {ins}R{i}, e - b);")
-        out.append((body, calls))
-    return out
+            fn, ins = p.calls[i]
+            bufs = "".join(f"A{i}_{m}, " for m in range(len(ins)))
+            call = f"xyzw_staged_{len(ins)}(XYZW_STAGED_{fn.upper()}, {bufs}R{i}, e - b);"
+            calls.append(f"if (need{i}) {call}" if i in p.needs else call)
+        flags = [i for i in mine if i in p.needs]
+        src += "".join(f"        int need{i} = 0;\n" for i in flags)
+        if flags and len(flags) == len(mine):  # the whole pass for the rarer side: skipped where none takes it
+            src += loop([*closure([p.needs[i][0] for i in flags]), *(flag(i) for i in flags)], "        ")
+            src += f"        if ({' | '.join(f'need{i}' for i in flags)}) {{\n"
+            src += loop([*closure(args), *stores], "            ")
+            src += "".join(f"            {c}\n" for c in calls) + "        }\n"
+        else:
+            src += loop([*closure(args + [p.needs[i][0] for i in flags]), *stores, *(flag(i) for i in flags)], "        ")
+            src += "".join(f"        {c}\n" for c in calls)
+    return src
 
 
 def prelude() -> str:

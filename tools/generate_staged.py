@@ -8,8 +8,9 @@ the next pass reads the results. A last pass computes the outputs, each call's v
 
 NumPy's loops are where a NumPy build has vectorised code for these functions (SVML's on AVX-512), and they
 are the functions that the NumPy path calls: so a loop gives the NumPy path's bits for them, wherever NumPy
-runs, and the C library's where NumPy calls the C library. A call that one side of a select needs runs over
-the whole block, as the NumPy path runs it over the whole array; the select then takes the same value.
+runs, and the C library's where NumPy calls the C library. A call that only one side of a select needs (the
+side of a gimbal lock) runs only for a block in which some element takes that side, and then for the whole
+block, as the NumPy path runs it over the whole array; the select then takes the same value.
 ``sin`` and ``cos`` stay the C library's (one ``sincos`` call): NumPy's float64 loops of them are not faster.
 """
 
@@ -78,8 +79,8 @@ def buffers(p: Plan) -> list[str]:
 def passes(p: Plan, booleans: list[bool], c_expr: Any, loads: list[str]) -> str:
     """The C of every pass before the last, inside the loop over blocks (elements ``b`` to ``e``): per pass,
     a loop that computes the arguments of its calls into their buffers, then the calls. Where every call of
-    a pass runs for one side of a select only, a first loop finds whether any element of the block chooses
-    that side, and the block skips the pass where none does (the rarer side: a gimbal lock, a tiny angle)."""
+    a pass is needed by one side of a select only, a first loop finds whether any element of the block
+    takes that side, and the block skips the pass where none does (at a gimbal lock, a tiny angle)."""
     index = {name: i for i, (name, _) in enumerate(p.parsed)}
 
     def closure(names: list[str]) -> list[str]:

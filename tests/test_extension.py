@@ -11,6 +11,7 @@ carries through the atan2 of Euler angles). The loader refuses what it was not b
 import importlib.util
 import os
 import re
+import sys
 import zlib
 from pathlib import Path
 
@@ -537,3 +538,21 @@ def test_the_loops_call_numpys_own_loops_for_atan2_tan_exp_and_log():
     a, b, c, d = w - y, x + z, y + w, z - x
     h_cd, h_ab = np.sqrt(c * c + d * d), np.sqrt(a * a + b * b)
     np.testing.assert_array_equal(got[:, 1], 2 * np.arctan2(h_cd - h_ab, h_cd + h_ab))
+
+
+def test_a_staged_loop_runs_the_gimbal_lock_atan2_only_for_a_block_that_has_a_lock(monkeypatch):
+    root = Path(__file__).resolve().parent.parent
+    if not (root / "tools" / "generate_staged.py").exists():
+        pytest.skip("not a source checkout")
+    monkeypatch.setattr(sys, "path", [str(root / "tools"), *sys.path])  # the generator adds to it: undone after
+    import generate_extension as gen
+    import generate_staged as staged
+
+    e = next(e for e in ENTRIES if e.kernel.endswith("to_euler_angles") and dict(e.static) == {"axes": (2, 1, 0), "intrinsic": True})
+    t = gen.trace_entry(e)
+    p = staged.plan(t.lines, gen.sides(t))
+    # the half sum, the half difference and the middle angle first; the lock's turn reads the middle angle
+    assert sorted(p.levels.values()) == [0, 0, 0, 1]
+    assert [p.levels[i] for i in p.needs] == [1]
+    source = staged.passes(p, t.booleans, gen.c_expr, [])
+    assert source.count("if (need") == 2  # the pass, then its call

@@ -17,7 +17,8 @@ own loops of those functions between them (:mod:`generate_staged`): the NumPy pa
 vectorised functions where it has them. Those passes, and the loops with enough arithmetic for each number
 they move, are left to the compiler's vectoriser (:func:`vectorised`, in ``_ext_vector.c``); the others are
 compiled without it (``setup.py``), test their outputs for inf and NaN a block at a time, and run four
-elements at a time in the lanes of a vector where they do enough arithmetic (:mod:`generate_lanes`). No choice changes an operation, so none changes a bit.
+elements at a time in the lanes of a vector where they do enough arithmetic (:mod:`generate_lanes`). No
+choice changes an operation, so none changes a bit.
 
 The C is compiled without floating-point contraction (``-ffp-contract=off``) and without fast-math, so each
 ``+ - * /`` and ``sqrt`` rounds as it does on Python floats and NumPy arrays; ``sin``, ``atan2`` and the
@@ -44,7 +45,7 @@ sys.path.insert(0, str(ROOT / "tools"))
 
 from generate_lanes import PRELUDE as LANES_PRELUDE  # noqa: E402
 from generate_lanes import lanes_source, worth_lanes  # noqa: E402
-from generate_staged import STAGE, buffers, final_lines, passes, plan  # noqa: E402
+from generate_staged import STAGE, buffers, final_lines, passes, plan, stages  # noqa: E402
 from generate_staged import prelude as staged_prelude  # noqa: E402
 from generate_staged import table as staged_table  # noqa: E402
 
@@ -304,8 +305,11 @@ def loop_source(i: int, t: Traced, ctype: str, vector: bool) -> str:
     width = len(t.refs)
     types = [ctype if j < t.n_arrays else "double" for j in range(n_in)]
     params = "".join(f"const {types[j]} *restrict p{j}, int64_t s{j}, " for j in range(n_in))
-    body = [f"const double {c} = (double)p{j}[s{j} * k + {m}];" for j, comps in enumerate(t.in_names) for m, c in enumerate(comps)]
-    body += statements(t)
+    staged = plan(t.lines, sides(t))
+    vector = vector and staged is None  # a staged loop's passes are vectorised, it is not: it runs in blocks
+    loads = [f"const double {c} = (double)p{j}[s{j} * k + {m}];" for j, comps in enumerate(t.in_names) for m, c in enumerate(comps)]
+    body = [*loads, *statements(t)]
+    n_computed = len(body)
     finite = []
     for m, (ref, boolean) in enumerate(zip(t.refs, t.flags, strict=True)):
         if vector:
@@ -316,23 +320,23 @@ def loop_source(i: int, t: Traced, ctype: str, vector: bool) -> str:
         if not boolean and ref[0] in "ta":  # a traced value (a literal is finite)
             finite.append(m)
     fn = f"body_{i}_{suffix}"
-    staged = None if vector else plan(t.lines, sides(t))
     lanes = None if vector or any(_COSTLY.search(line) for line in t.lines) or not worth_lanes(t) else lanes_source(i, t, ctype)
     # a vectorised loop's flag has the outputs' type, which keeps it vectorisable; a scalar loop's is an int
     head = (
         f"static XYZW_INLINE int {fn}({params}{ctype} *restrict out, int64_t lo, int64_t hi{', const int lanes' if lanes else ''}) {{\n"
         f"    {ctype if vector else 'int'} bad = 0;\n"
     )
+    # a block's outputs are flags (0 or 1) and finite literals (trace_entry refuses others) besides the numbers,
+    # so one pass over the whole block finds what a test of the numbers' columns would, and it vectorises
+    check = f"        bad |= xyzw_nonfinite_{suffix}(out + {width} * b, {width} * (e - b));\n" if finite else ""
     if vector:  # o - o is NaN exactly when o is inf or NaN
         if finite:
             body += [f"const {ctype} nf = {' + '.join(f'(o{m} - o{m})' for m in finite)};", "bad = nf != nf ? 1 : bad;"]
         inner = "".join(f"        {s}\n" for s in body)
         src = f"{head}    for (int64_t k = lo; k < hi; k++) {{\n{inner}    }}\n    return bad != 0;\n}}\n\n"
     elif staged is not None:  # passes over each block, NumPy's loops for the costlier calls between them
-        check = f"        bad |= xyzw_nonfinite_{suffix}(out + {width} * b, {width} * (e - b));\n" if finite else ""
         final = Traced(t.sig, final_lines(staged), t.booleans, t.in_names, t.n_arrays, t.refs, t.flags, t.single, t.finite)
-        loads = body[: sum(len(c) for c in t.in_names)]
-        last = [*loads, *statements(final), *body[len(loads) + len(statements(t)) :]]
+        last = [*loads, *statements(final), *body[n_computed:]]
         src = f"{head}" + "".join(f"    {s}\n" for s in buffers(staged))
         src += f"    for (int64_t b = lo; b < hi; b += {STAGE}) {{\n        const int64_t e = hi - b > {STAGE} ? b + {STAGE} : hi;\n"
         src += passes(staged, t.booleans, c_expr, loads)
@@ -340,9 +344,6 @@ def loop_source(i: int, t: Traced, ctype: str, vector: bool) -> str:
         src += f"        for (int64_t k = b; k < e; k++) {{\n            const int64_t j = k - b;\n{inner}        }}\n"
         src += f"{check}    }}\n    return bad;\n}}\n\n"
     else:
-        # the other outputs are flags (0 or 1) and finite literals (trace_entry refuses others), so one pass
-        # over the whole block finds what a test of the numbers' columns would, and it vectorises
-        check = f"        bad |= xyzw_nonfinite_{suffix}(out + {width} * b, {width} * (e - b));\n" if finite else ""
         inner = "".join(f"            {s}\n" for s in body)
         # four elements at a time where the strides are the usual ones, the rest of the block one at a time
         args = "".join(f"p{j}, " for j in range(n_in))
@@ -453,9 +454,8 @@ def part_source(items: list[tuple[int, Traced]], vector: bool = False) -> str:
     """A C file of the entries ``items``, their loops all vectorised or all scalar (:func:`vectorised`)."""
     src = [PRELUDE, staged_prelude()] if vector else [PRELUDE, LANES_PRELUDE, staged_prelude()]
     for i, t in items:
-        per_element = vector and plan(t.lines, {}) is None  # a staged loop's passes are vectorised, it is not
-        src.append(loop_source(i, t, "double", per_element))
-        src.append(loop_source(i, t, "float", per_element))
+        src.append(loop_source(i, t, "double", vector))
+        src.append(loop_source(i, t, "float", vector))
         src.append(scalar_source(i, t))
         loops = []
         for suffix in ("f64", "f32"):
@@ -515,7 +515,7 @@ def generate(out_dir: Path) -> list[Path]:
     digest = source_hash(files)
     out_dir.mkdir(parents=True, exist_ok=True)
     # a staged loop's passes call nothing, and vectorise: the compiler is left to them
-    vector = [vectorised(t) or plan(t.lines, {}) is not None for t in traced]
+    vector = [vectorised(t) or stages(t.lines) for t in traced]
     items = [it for it in enumerate(traced) if not vector[it[0]]]
     paths = []
     # the long kernels spread over the parts, so that they compile in about the same time

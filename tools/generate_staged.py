@@ -36,6 +36,11 @@ class Plan:
     needs: dict[int, tuple[str, bool]]  # a call that only one side of a select needs -> (condition, side)
 
 
+def stages(lines: list[str]) -> bool:
+    """Whether a traced kernel calls a staged function (its loop then runs in passes)."""
+    return any((m := _CALL.fullmatch(line.split(" = ", 1)[1])) is not None and m.group(1) in FUNCTIONS for line in lines)
+
+
 def plan(lines: list[str], sides: dict[int, tuple[str, bool]]) -> Plan | None:
     """The passes of a traced kernel: each call's pass is the first in which all its arguments are ready.
     ``sides`` names the assignments that only one side of a select needs (``generate_extension.sides``): a

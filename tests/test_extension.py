@@ -556,3 +556,25 @@ def test_a_staged_loop_runs_the_gimbal_lock_atan2_only_for_a_block_that_has_a_lo
     assert [p.levels[i] for i in p.needs] == [1]
     source = staged.passes(p, t.booleans, gen.c_expr, [])
     assert source.count("if (need") == 2  # the pass, then its call
+
+
+def test_a_vectorised_loop_reads_a_nine_wide_array_at_a_run_time_stride(monkeypatch):
+    """gcc de-interleaves groups of 2ᵏ or 3·2ᵏ numbers read at a constant stride, and leaves a loop over
+    3x3 matrices scalar: their usual stride is passed at run time, where the loop vectorises."""
+    root = Path(__file__).resolve().parent.parent
+    if not (root / "tools" / "generate_extension.py").exists():
+        pytest.skip("not a source checkout")
+    monkeypatch.setattr(sys, "path", [str(root / "tools"), *sys.path])
+    import generate_extension as gen
+
+    assert [w for w in range(1, 17) if gen.interleaves(w)] == [1, 2, 3, 4, 6, 8, 12, 16]
+
+    def usual(kernel):
+        e = next(e for e in ENTRIES if e.kernel == "xyzw." + kernel)
+        t = gen.trace_entry(e)
+        assert gen.vectorised(t)
+        source = gen.loop_source(0, t, "double", True)
+        return re.search(r"_usual\(.*?\{(.*?)\n\}", source, re.S).group(1)
+
+    assert "p[0], st[0], (const double *)p[1], 0," in usual("kernels.quat.from_matrix_checked")
+    assert "p[0], 4, (const double *)p[1], 3," in usual("kernels.quat.rotate")

@@ -164,6 +164,23 @@ def test_from_matrix_one_pass_and_checked_path_agree_element_by_element(n, dtype
         xw.Rotation.from_matrix(bad)
 
 
+def test_the_checked_conversion_gives_from_matrixs_bits_where_it_passes_and_nan_elsewhere():
+    """from_matrix_checked skips normalize's prescaling (never needed for a rotation): the same numbers."""
+    from xyzw.kernels import quat
+
+    rng = np.random.default_rng(8)
+    m = xw.Rotation.random(4000, rng=rng).as_matrix()
+    turns = xw.Rotation.from_rotvec(np.pi * np.eye(3)).as_matrix()  # 180°: the trace is −1
+    tiny = xw.Rotation.from_rotvec(1e-9 * rng.standard_normal((3, 3))).as_matrix()
+    refused = np.stack([2 * m[0], -m[1], np.zeros((3, 3)), np.full((3, 3), np.nan)])
+    m = np.concatenate([m, turns, tiny, np.eye(3)[None], refused])
+    comps = tuple(m[..., i, j] for i in range(3) for j in range(3))
+    got = np.stack(quat.from_matrix_checked(comps, 16 * np.finfo(float).eps), axis=-1)
+    want = np.stack(quat.from_matrix(comps), axis=-1)
+    np.testing.assert_array_equal(got[:-4], want[:-4])
+    assert np.isnan(got[-4:]).all()
+
+
 def test_long_chains_of_products_stay_unit(dtype):
     # each product rounds; the renormalisation keeps ‖q‖ = 1 to 8·eps however long the chain
     r = xw.Rotation.random(500, rng=3, dtype=dtype)

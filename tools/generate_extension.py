@@ -6,7 +6,8 @@ code, which becomes C twice over:
 * a loop over a flat batch, for float64 and for float32 arrays (the arithmetic in double either way, as the
   NumPy path computes float32 batches in float64 and rounds once), with each input either one value per
   element or one value for the whole batch. The usual stride patterns get their own copy of the loop, so
-  that the compiler sees constant strides; any other pattern takes a copy with strides read at run time;
+  that the compiler sees constant strides (except where a vectorised loop reads a width the vectoriser
+  cannot de-interleave, :func:`interleaves`); any other pattern takes a copy with strides read at run time;
 * a function of one value's floats, which returns the result as Python floats.
 
 Where one side of a select needs assignments of its own that call the C library, they run in a branch, only
@@ -293,6 +294,16 @@ def vectorised(t: Traced) -> bool:
 VECTOR_WORK = 5.5
 
 
+def interleaves(width: int) -> bool:
+    """Whether gcc's vectoriser de-interleaves elements of ``width`` consecutive numbers read at a constant
+    stride: groups of a power of two or of three. For another width (a 3x3 matrix's nine) it gives up on a
+    constant stride and leaves the loop scalar, where a stride known only at run time is vectorised with one
+    load per lane: 1.8 against 3.4 ms for ``from_matrix_checked`` of 3·10⁵ matrices on two threads."""
+    while width % 2 == 0:
+        width //= 2
+    return width in (1, 3)
+
+
 def loop_source(i: int, t: Traced, ctype: str, vector: bool) -> str:
     """The loop of entry ``i`` over arrays of ``ctype``: an inline body with strides as arguments, and the
     copies of it that the dispatcher picks (constant strides for the usual patterns, run-time ones else).
@@ -364,8 +375,17 @@ def loop_source(i: int, t: Traced, ctype: str, vector: bool) -> str:
         return f"    return {fn}({args}({ctype} *)out, lo, hi{(', 1' if usual else ', 0') if lanes else ''});\n"
 
     head = "(void *const *p, const int64_t *st, void *out, int64_t lo, int64_t hi)"
-    # every array one value per element, every number one for the batch
-    usual = [str(widths[j]) if j < t.n_arrays else "0" for j in range(n_in)]
+    # every array one value per element, every number one for the batch; a vectorised loop (or pass) is
+    # given the stride of an array whose width the vectoriser cannot de-interleave at run time (it equals
+    # the width)
+    constant = not (vector or staged is not None)
+
+    def stride(j: int) -> str:
+        if j >= t.n_arrays:
+            return "0"
+        return str(widths[j]) if constant or interleaves(widths[j]) else f"st[{j}]"
+
+    usual = [stride(j) for j in range(n_in)]
     src += f"static XYZW_CLONES int loop_{i}_{suffix}_usual{head} {{\n    (void)st;\n{call(usual, True)}}}\n\n"
     if t.n_arrays >= 2:  # the first array one value for the batch (one rotation applied to many vectors)
         first = ["0", *usual[1:]]

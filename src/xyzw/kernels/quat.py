@@ -163,6 +163,11 @@ def from_matrix(m: tuple[Any, ...]) -> Q:
 
     Exact at 180° about any axis (trace −1), where trace-only formulas divide by zero.
     """
+    return normalize(_shepperd(m))
+
+
+def _shepperd(m: tuple[Any, ...]) -> Q:
+    """4|qᵢ|·(w, x, y, z) for the rotation's largest |qᵢ| (of a rotation: its norm is 4|qᵢ| ∈ [2, 4])."""
     m00, m01, m02, m10, m11, m12, m20, m21, m22 = m
     tr = m00 + m11 + m22
     # each difference, sum and 1 − tr once: on NumPy every one is a pass over the batch
@@ -181,7 +186,7 @@ def from_matrix(m: tuple[Any, ...]) -> Q:
         num.where(use_w, cw, num.where(use_x, cx, num.where(use_y, cy, cz)))
         for cw, cx, cy, cz in zip(cand_w, cand_x, cand_y, cand_z, strict=True)
     )
-    return normalize(q)  # type: ignore[arg-type]
+    return q  # type: ignore[return-value]
 
 
 @num.nonfinite_ok
@@ -192,7 +197,10 @@ def from_matrix_checked(m: tuple[Any, ...], tol: Any) -> Q:
     """
     d, err = _mat.rotation_check(m)
     ok = (d > 0) & (err <= tol)
-    return tuple(num.where(ok, c, math.nan) for c in from_matrix(m))  # type: ignore[return-value]
+    # where ok, the norm of Shepperd's candidate is in [2, 4]: normalize would not prescale (the same bits)
+    q = _shepperd(m)
+    r = 1.0 / num.sqrt(_sum_squares(q))
+    return tuple(num.where(ok, c * r, math.nan) for c in q)  # type: ignore[return-value]
 
 
 def vector_norm(q: Q) -> Any:

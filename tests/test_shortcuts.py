@@ -60,9 +60,8 @@ def test_where_returns_the_side_itself_only_when_uniform():
 def _general_norm(a):
     """vec.norm without the shortcuts: always pre-scaled by safe_scale's select."""
     ss = a[0] * a[0] + a[1] * a[1] + a[2] * a[2]
-    m = np.maximum(np.maximum(np.abs(a[0]), np.abs(a[1])), np.abs(a[2]))
     ok = (ss > 1e-280) & (ss < 1e280)
-    k = np.where(ok, 1.0, 1.0 / np.maximum(np.where(m == 0, 1.0, m), 1e-300))
+    k = np.where(ok, 1.0, np.where(ss >= 1e280, 2.0**-600, 2.0**600))
     x, y, z = a[0] * k, a[1] * k, a[2] * k
     return np.sqrt(x * x + y * y + z * z) / k
 
@@ -88,7 +87,12 @@ def test_prescaled_is_the_identity_only_for_a_scale_known_to_be_one():
     with np.errstate(under="ignore"):
         k, scaled, s = num.prescaled(tiny[0] * tiny[0] + tiny[1] * tiny[1], *tiny)
     assert isinstance(k, np.ndarray) and np.allclose(np.sqrt(s) / k, 5e-200, rtol=1e-15)
-    np.testing.assert_allclose(scaled[0], 0.75, rtol=1e-15)  # divided by the largest magnitude
+    np.testing.assert_array_equal(scaled[0], 3e-200 * 2.0**600)  # by a power of two: no rounding
+    huge = (np.full(500, 3 * 2.0**660), np.full(500, 4 * 2.0**660))  # squares overflow; the norm is exact
+    with np.errstate(over="ignore"):
+        k, scaled, s = num.prescaled(huge[0] * huge[0] + huge[1] * huge[1], *huge)
+    np.testing.assert_array_equal(np.sqrt(s) / k, np.full(500, 5 * 2.0**660))
+    np.testing.assert_array_equal(scaled[1], 2.0**62)
     assert num.exactly_one(1.0) and num.exactly_one(1) and not num.exactly_one(np.float64(1.0))
     assert not num.exactly_one(np.ones(3)) and not num.exactly_one(1.0 + 2**-52)
 

@@ -52,7 +52,7 @@ the floating range at batch index [...]`:
   again, to name the indices. The NumPy path without the extension (`XYZW_PURE=1`) adds one pass over
   the result.
 - **Where a formula avoids the overflow, it is used instead of raising.** `norm()` and `normalized()`
-  scale by the largest component first, so `Vector(1e308, 1e308, 1e308).normalized()` is
+  scale tiny and huge components by an exact power of two first, so `Vector(1e308, 1e308, 1e308).normalized()` is
   `(0.577…, 0.577…, 0.577…)` and its norm is 1.73e308; only results that really lie beyond ±1.8e308
   (float64) or ±3.4e38 (float32) raise, such as `v + v` of that vector.
 - **By design non-finite.** A condition number of +inf (a singular matrix, which raises

@@ -343,28 +343,46 @@ def scale_of(*xs: Any) -> Any:
 
 
 _SAFE_LO, _SAFE_HI = 1e-280, 1e280
+# Powers of two, so that scaling rounds nothing: 2**600 takes the largest magnitude behind a sum of squares
+# below 1e-280 (2**-1074 to 2**-465) into [2**-474, 2**135], 2**-600 takes one behind a sum above 1e280
+# (2**464 to 2**1024) into [2**-136, 2**424]; squares and their sums then neither under- nor overflow.
+# Float32 (another library's arrays, computed in float32; sums outside 1e-35 to 1e35): 2**90 and 2**-70
+# take 2**-149 to 2**-58 into [2**-59, 2**32] and 2**57 to 2**128 into [2**-13, 2**58].
+_UP, _DOWN = math.ldexp(1.0, 600), math.ldexp(1.0, -600)
+_UP32, _DOWN32 = math.ldexp(1.0, 90), math.ldexp(1.0, -70)
 
 
 def safe_scale(sum_squares: Any, *xs: Any) -> Any:
     """What to multiply ``xs`` by before squaring them again: exactly 1 when their
     sum of squares is safely inside the float range (so no extra rounding), else
-    1 / their largest magnitude (so tiny and huge inputs neither underflow nor
-    overflow). Exact number systems get 1.
+    a power of two that brings their largest magnitude into a safe range (so tiny
+    and huge inputs neither underflow nor overflow, and the scaling itself is
+    exact). Exact number systems get 1.
+
+    The sum tells which side is out of range (a NaN sum gets the upward scale,
+    and stays NaN), so there is no division and no maximum to find. All-zero
+    input is scaled up too, which changes no value (zero stays zero); arrays
+    that carry gradients give it 1, so that a derivative through the guards of a
+    norm at zero stays finite.
     """
-    # the largest magnitude is held at 1e-300 or more, so its reciprocal cannot overflow for subnormal input
     if type(sum_squares) is float:  # the scalar fast path
         if _SAFE_LO < sum_squares < _SAFE_HI:
             return 1.0
-        return 1.0 / max(scale_of(*xs), 1e-300)
+        return _DOWN if sum_squares >= _SAFE_HI else _UP
     if is_symbolic(sum_squares, *xs):
         return 1
-    lo, hi, floor = _SAFE_LO, _SAFE_HI, 1e-300
+    lo, hi, up, down = _SAFE_LO, _SAFE_HI, _UP, _DOWN
     if "float32" in str(getattr(sum_squares, "dtype", "")):  # float32 arrays of other libraries compute in float32
-        lo, hi, floor = 1e-35, 1e35, 1e-37
+        lo, hi, up, down = 1e-35, 1e35, _UP32, _DOWN32
     ok = (sum_squares > lo) & (sum_squares < hi)
     if _everywhere(ok):  # no scale to compute
         return 1.0
-    return where(ok, 1.0, 1.0 / maximum(scale_of(*xs), floor))
+    if has_gradients(sum_squares, *xs):
+        zero = xs[0] == 0
+        for x in xs[1:]:
+            zero = zero & (x == 0)
+        ok = ok | zero
+    return where(ok, 1.0, where(sum_squares >= hi, down, up))
 
 
 def _everywhere(cond: Any) -> bool:

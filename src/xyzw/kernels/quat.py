@@ -65,7 +65,7 @@ def norm(q: Q) -> Any:
 
 
 def normalize(q: Q) -> Q:
-    """q / ‖q‖, exact for tiny and huge scales (then divided by the largest component first)."""
+    """q / ‖q‖, exact for tiny and huge scales (then scaled by a power of two first: :func:`num.safe_scale`)."""
     return _normalize(q, _sum_squares(q))
 
 

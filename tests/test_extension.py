@@ -2,7 +2,8 @@
 
 Every signature of the catalogue: its loop over a batch gives the NumPy path's bits (float64 and float32,
 every stride pattern, one thread or several) where the kernel calls no libm function but those whose NumPy
-loops the extension calls (``atan2``, ``tan``, ``exp``, ``log``: tools/generate_staged.py), and its function of
+loops the extension calls (``sin``, ``cos``, ``atan2``, ``tan``, ``exp``, ``log``: tools/generate_staged.py;
+every kernel of the catalogue today), and its function of
 one value gives the traced kernel's Python floats bit for bit where none is called, and within 4 ulps of
 the result's scale where one is (the C library's functions are Python's, except hypot, whose last bit then
 carries through the atan2 of Euler angles). The loader refuses what it was not built for, and the public operations find their loops.
@@ -30,7 +31,7 @@ needs_extension = pytest.mark.skipif(not extension.available(), reason=f"the ext
 
 LIBM = ("math.sin(", "math.cos(", "math.tan(", "math.exp(", "math.log(", "math.atan2(", "math.hypot(", " ** ")
 # the functions a batch loop computes with NumPy's own loops, a block of elements at a time
-STAGED = ("math.tan(", "math.exp(", "math.log(", "math.atan2(")
+STAGED = ("math.sin(", "math.cos(", "math.tan(", "math.exp(", "math.log(", "math.atan2(")
 
 
 def test_the_extension_is_used_wherever_it_was_built():
@@ -526,9 +527,11 @@ def test_a_loop_with_constant_outputs_finds_an_overflow_in_any_block(n, at):
 
 
 @needs_extension
-def test_the_loops_call_numpys_own_loops_for_atan2_tan_exp_and_log():
-    # where they are found, a batch's atan2 (tan, exp, log) are NumPy's bits: SVML's where NumPy has it
-    assert extension._EXT.STAGED_FROM_NUMPY == ("arctan2", "tan", "exp", "log")
+def test_the_loops_call_numpys_own_loops_for_atan2_tan_exp_log_sin_and_cos():
+    # where they are found, a batch's atan2 (tan, exp, log, sin, cos) are NumPy's bits: SVML's where NumPy has it
+    assert extension._EXT.STAGED_FROM_NUMPY == ("arctan2", "tan", "exp", "log", "sin", "cos")
+    # so every batch loop of the catalogue is held to the NumPy path's bits
+    assert [e.kernel for e in ENTRIES if _calls_libm(e, but=STAGED)] == []
     rng = np.random.default_rng(3)
     q = rng.standard_normal((1000, 4))
     q /= np.linalg.norm(q, axis=-1, keepdims=True)

@@ -13,9 +13,9 @@ code, which becomes C twice over:
 Where one side of a select needs assignments of its own that call the C library, they run in a branch, only
 where that side is chosen (:func:`_block`); every value that is used comes from the same operations.
 
-A loop that calls ``atan2``, ``tan``, ``exp`` or ``log`` runs each block of elements in passes, with NumPy's
-own loops of those functions between them (:mod:`generate_staged`): the NumPy path's bits, and NumPy's
-vectorised functions where it has them. Those passes, and the loops with enough arithmetic for each number
+A loop that calls ``atan2``, ``tan``, ``exp``, ``log``, ``sin`` or ``cos`` runs each block of elements in
+passes, with NumPy's own loops of those functions between them (:mod:`generate_staged`): the NumPy path's
+bits, and NumPy's vectorised functions where it has them. Those passes, and the loops with enough arithmetic for each number
 they move, are left to the compiler's vectoriser (:func:`vectorised`, in ``_ext_vector.c``); the others are
 compiled without it (``setup.py``), test their outputs for inf and NaN a block at a time, and run four
 elements at a time in the lanes of a vector where they do enough arithmetic (:mod:`generate_lanes`). No
@@ -23,8 +23,7 @@ choice changes an operation, so none changes a bit.
 
 The C is compiled without floating-point contraction (``-ffp-contract=off``) and without fast-math, so each
 ``+ - * /`` and ``sqrt`` rounds as it does on Python floats and NumPy arrays; ``sin``, ``atan2`` and the
-other functions of one value are the C library's, as Python's ``math`` module calls them; a batch's
-``sin`` and ``cos`` are too.
+other functions of one value are the C library's, as Python's ``math`` module calls them.
 
     python tools/generate_extension.py OUT_DIR      # writes OUT_DIR/_ext*.c
 """
@@ -298,7 +297,7 @@ def interleaves(width: int) -> bool:
     """Whether gcc's vectoriser de-interleaves elements of ``width`` consecutive numbers read at a constant
     stride: groups of a power of two or of three. For another width (a 3x3 matrix's nine) it gives up on a
     constant stride and leaves the loop scalar, where a stride known only at run time is vectorised with one
-    load per lane: 1.8 against 3.4 ms for ``from_matrix_checked`` of 3·10⁵ matrices on two threads."""
+    load per lane (``from_matrix_checked`` became twice as fast)."""
     while width % 2 == 0:
         width //= 2
     return width in (1, 3)

@@ -1,17 +1,19 @@
 """A block at a time: NumPy's own loops for the C library's costlier functions, for :mod:`generate_extension`.
 
-A scalar loop that calls ``atan2``, ``tan``, ``exp`` or ``log`` runs each block of elements in passes. A pass
-computes, for every element of the block, the arguments of the calls whose arguments are ready (into
-buffers), then each such call runs over the whole block through the loop of NumPy's ufunc (``np.arctan2``,
-``np.tan``, ``np.exp``, ``np.log``), which the extension finds when it is imported (``extension_main.c``);
-the next pass reads the results. A last pass computes the outputs, each call's value read from its buffer.
+A scalar loop that calls ``atan2``, ``tan``, ``exp``, ``log``, ``sin`` or ``cos`` runs each block of elements
+in passes. A pass computes, for every element of the block, the arguments of the calls whose arguments are
+ready (into buffers), then each such call runs over the whole block through the loop of NumPy's ufunc
+(``np.arctan2``, ``np.tan``, ``np.exp``, ``np.log``, ``np.sin``, ``np.cos``), which the extension finds when
+it is imported (``extension_main.c``); the next pass reads the results. A last pass computes the outputs, each call's value read from its buffer.
 
 NumPy's loops are where a NumPy build has vectorised code for these functions (SVML's on AVX-512), and they
 are the functions that the NumPy path calls: so a loop gives the NumPy path's bits for them, wherever NumPy
 runs, and the C library's where NumPy calls the C library. A call that only one side of a select needs (the
 side of a gimbal lock) runs only for a block in which some element takes that side, and then for the whole
 block, as the NumPy path runs it over the whole array; the select then takes the same value.
-``sin`` and ``cos`` stay the C library's (one ``sincos`` call): NumPy's float64 loops of them are not faster.
+Every batch loop therefore gives the NumPy path's bits. That has a price where a kernel takes the ``sin`` and
+the ``cos`` of one angle (the Euler angles' half angles), which the C library computes in one ``sincos`` call
+and NumPy in two loops; a ``sin`` alone (slerp's three) is cheaper through NumPy's loop.
 """
 
 from __future__ import annotations
@@ -21,7 +23,7 @@ from dataclasses import dataclass
 from typing import Any
 
 # the functions staged, with the NumPy ufunc whose float64 loop computes each, and its number of inputs
-FUNCTIONS = {"atan2": ("arctan2", 2), "tan": ("tan", 1), "exp": ("exp", 1), "log": ("log", 1)}
+FUNCTIONS = {"atan2": ("arctan2", 2), "tan": ("tan", 1), "exp": ("exp", 1), "log": ("log", 1), "sin": ("sin", 1), "cos": ("cos", 1)}
 STAGE = 256  # elements per block: a call's buffers stay in the first-level cache
 
 _NAME = re.compile(r"\bt\d+\b")
@@ -36,9 +38,19 @@ class Plan:
     needs: dict[int, tuple[str, bool]]  # a call that only one side of a select needs -> (condition, side)
 
 
+def _staged_calls(exprs: list[str]) -> dict[int, tuple[str, list[str]]]:
+    """The staged calls among a kernel's assignments: position -> (function, arguments)."""
+    calls = {}
+    for i, expr in enumerate(exprs):
+        m = _CALL.fullmatch(expr)
+        if m and m.group(1) in FUNCTIONS:
+            calls[i] = (m.group(1), m.group(2).split(", "))
+    return calls
+
+
 def stages(lines: list[str]) -> bool:
     """Whether a traced kernel calls a staged function (its loop then runs in passes)."""
-    return any((m := _CALL.fullmatch(line.split(" = ", 1)[1])) is not None and m.group(1) in FUNCTIONS for line in lines)
+    return bool(_staged_calls([line.split(" = ", 1)[1] for line in lines]))
 
 
 def plan(lines: list[str], sides: dict[int, tuple[str, bool]]) -> Plan | None:
@@ -47,11 +59,7 @@ def plan(lines: list[str], sides: dict[int, tuple[str, bool]]) -> Plan | None:
     call among them whose select's condition is ready in its pass runs only for a block that chooses it."""
     parsed = [(name, expr) for name, expr in (line.split(" = ", 1) for line in lines)]
     index = {name: i for i, (name, _) in enumerate(parsed)}
-    calls: dict[int, tuple[str, list[str]]] = {}
-    for i, (_, expr) in enumerate(parsed):
-        m = _CALL.fullmatch(expr)
-        if m and m.group(1) in FUNCTIONS:
-            calls[i] = (m.group(1), m.group(2).split(", "))
+    calls = _staged_calls([expr for _, expr in parsed])
     if not calls:
         return None
     ready: list[int] = []  # per statement: the first pass that can compute it

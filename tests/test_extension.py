@@ -3,10 +3,11 @@
 Every signature of the catalogue: its loop over a batch gives the NumPy path's bits (float64 and float32,
 every stride pattern, one thread or several) where the kernel calls no libm function but those whose NumPy
 loops the extension calls (``sin``, ``cos``, ``atan2``, ``tan``, ``exp``, ``log``: tools/generate_staged.py;
-every kernel of the catalogue today), and its function of
-one value gives the traced kernel's Python floats bit for bit where none is called, and within 4 ulps of
-the result's scale where one is (the C library's functions are Python's, except hypot, whose last bit then
-carries through the atan2 of Euler angles). The loader refuses what it was not built for, and the public operations find their loops.
+every kernel of the catalogue today), and its function of one value gives the traced kernel's Python floats
+bit for bit where it calls no libm function but those that Python's ``math`` calls in the C library
+(``sin``, ``cos``, ``atan2``, ``tan``, ``exp``, ``log``: again every kernel today; ``hypot`` would be held to
+4 ulps of the result's scale, as Python's ``math.hypot`` has an algorithm of its own). The loader refuses
+what it was not built for, and the public operations find their loops.
 """
 
 import importlib.util
@@ -30,6 +31,8 @@ BUILT = importlib.util.find_spec("xyzw._ext") is not None
 needs_extension = pytest.mark.skipif(not extension.available(), reason=f"the extension: {extension.status()}")
 
 LIBM = ("math.sin(", "math.cos(", "math.tan(", "math.exp(", "math.log(", "math.atan2(", "math.hypot(", " ** ")
+# the functions whose C library call in a function of one value is the one Python's math module makes
+ONE_VALUE_EXACT = ("math.sin(", "math.cos(", "math.tan(", "math.exp(", "math.log(", "math.atan2(")
 # the functions a batch loop computes with NumPy's own loops, a block of elements at a time
 STAGED = ("math.sin(", "math.cos(", "math.tan(", "math.exp(", "math.log(", "math.atan2(")
 
@@ -196,7 +199,7 @@ def test_every_function_of_one_value_gives_the_python_floats(e):
     fn = extension.scalar(e.kernel, e.widths, dict(e.static), e.dyn)
     assert fn is not None
     k, n_pos = _kernel(e), len(e.widths)
-    libm = _calls_libm(e)
+    libm = _calls_libm(e, but=ONE_VALUE_EXACT)
     for i in range(5):
         floats = [float(x) for a in arrays for x in a[i]] + [float(x[i]) for x in numbers]
         got = fn(*floats)

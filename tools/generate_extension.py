@@ -15,11 +15,11 @@ where that side is chosen (:func:`_block`); every value that is used comes from 
 
 A loop that calls ``atan2``, ``tan``, ``exp``, ``log``, ``sin`` or ``cos`` runs each block of elements in
 passes, with NumPy's own loops of those functions between them (:mod:`generate_staged`): the NumPy path's
-bits, and NumPy's vectorised functions where it has them. Those passes, and the loops with enough arithmetic for each number
-they move, are left to the compiler's vectoriser (:func:`vectorised`, in ``_ext_vector.c``); the others are
-compiled without it (``setup.py``), test their outputs for inf and NaN a block at a time, and run four
-elements at a time in the lanes of a vector where they do enough arithmetic (:mod:`generate_lanes`). No
-choice changes an operation, so none changes a bit.
+bits, and NumPy's vectorised functions where it has them. Those passes, and the loops with enough
+arithmetic for each number they move, are left to the compiler's vectoriser (:func:`vectorised`, in
+``_ext_vector.c``); the others are compiled without it (``setup.py``), test their outputs for inf and NaN a
+block at a time, and run four elements at a time in the lanes of a vector where they do enough arithmetic
+(:mod:`generate_lanes`). No choice changes an operation, so none changes a bit.
 
 The C is compiled without floating-point contraction (``-ffp-contract=off``) and without fast-math, so each
 ``+ - * /`` and ``sqrt`` rounds as it does on Python floats and NumPy arrays; ``sin``, ``atan2`` and the
@@ -385,10 +385,14 @@ def loop_source(i: int, t: Traced, ctype: str, vector: bool) -> str:
         return str(widths[j]) if constant or interleaves(widths[j]) else f"st[{j}]"
 
     usual = [stride(j) for j in range(n_in)]
-    src += f"static XYZW_CLONES int loop_{i}_{suffix}_usual{head} {{\n    (void)st;\n{call(usual, True)}}}\n\n"
+
+    def unused(strides: list[str]) -> str:
+        return "" if any(x.startswith("st[") for x in strides) else "    (void)st;\n"
+
+    src += f"static XYZW_CLONES int loop_{i}_{suffix}_usual{head} {{\n{unused(usual)}{call(usual, True)}}}\n\n"
     if t.n_arrays >= 2:  # the first array one value for the batch (one rotation applied to many vectors)
         first = ["0", *usual[1:]]
-        src += f"static XYZW_CLONES int loop_{i}_{suffix}_first{head} {{\n    (void)st;\n{call(first)}}}\n\n"
+        src += f"static XYZW_CLONES int loop_{i}_{suffix}_first{head} {{\n{unused(first)}{call(first)}}}\n\n"
     src += f"static XYZW_CLONES int loop_{i}_{suffix}_any{head} {{\n{call([f'st[{j}]' for j in range(n_in)])}}}\n\n"
     return src
 

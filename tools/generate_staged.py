@@ -4,7 +4,8 @@ A scalar loop that calls ``atan2``, ``tan``, ``exp``, ``log``, ``sin`` or ``cos`
 in passes. A pass computes, for every element of the block, the arguments of the calls whose arguments are
 ready (into buffers), then each such call runs over the whole block through the loop of NumPy's ufunc
 (``np.arctan2``, ``np.tan``, ``np.exp``, ``np.log``, ``np.sin``, ``np.cos``), which the extension finds when
-it is imported (``extension_main.c``); the next pass reads the results. A last pass computes the outputs, each call's value read from its buffer.
+it is imported (``extension_main.c``); the next pass reads the results. A last pass computes the outputs,
+each call's value read from its buffer.
 
 NumPy's loops are where a NumPy build has vectorised code for these functions (SVML's on AVX-512), and they
 are the functions that the NumPy path calls: so a loop gives the NumPy path's bits for them, wherever NumPy
@@ -23,7 +24,9 @@ from dataclasses import dataclass
 from typing import Any
 
 # the functions staged, with the NumPy ufunc whose float64 loop computes each, and its number of inputs
-FUNCTIONS = {"atan2": ("arctan2", 2), "tan": ("tan", 1), "exp": ("exp", 1), "log": ("log", 1), "sin": ("sin", 1), "cos": ("cos", 1)}
+FUNCTIONS = {
+    "atan2": ("arctan2", 2), "tan": ("tan", 1), "exp": ("exp", 1), "log": ("log", 1), "sin": ("sin", 1), "cos": ("cos", 1),
+}  # fmt: skip
 STAGE = 256  # elements per block: a call's buffers stay in the first-level cache
 
 _NAME = re.compile(r"\bt\d+\b")

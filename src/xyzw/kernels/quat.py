@@ -72,8 +72,14 @@ def normalize(q: Q) -> Q:
 def _normalize(q: Q, sum_squares: Any) -> Q:
     # one division and four products rather than four divisions (a division costs what several products
     # do): each component gains at most one rounding, and the result is unit to a few eps all the same
-    _, (w, x, y, z), s = num.prescaled(sum_squares, *q)
-    r = 1.0 / num.sqrt(s)
+    _, scaled, s = num.prescaled(sum_squares, *q)
+    return _divided_by_norm(scaled, s)
+
+
+def _divided_by_norm(q: Q, sum_squares: Any) -> Q:
+    """q / √(sum_squares) for a sum that needs no prescaling."""
+    w, x, y, z = q
+    r = 1.0 / num.sqrt(sum_squares)
     return (w * r, x * r, y * r, z * r)
 
 
@@ -199,8 +205,7 @@ def from_matrix_checked(m: tuple[Any, ...], tol: Any) -> Q:
     ok = (d > 0) & (err <= tol)
     # where ok, the norm of Shepperd's candidate is in [2, 4]: normalize would not prescale (the same bits)
     q = _shepperd(m)
-    r = 1.0 / num.sqrt(_sum_squares(q))
-    return tuple(num.where(ok, c * r, math.nan) for c in q)  # type: ignore[return-value]
+    return tuple(num.where(ok, c, math.nan) for c in _divided_by_norm(q, _sum_squares(q)))  # type: ignore[return-value]
 
 
 def vector_norm(q: Q) -> Any:

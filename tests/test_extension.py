@@ -226,6 +226,94 @@ def test_every_stride_pattern_reads_the_same_numbers():
     np.testing.assert_array_equal(_loop(e, [a, b], [t]), full)
 
 
+PAIRS = [(e, i) for e, i in zip(ENTRIES, IDS, strict=True) if len(e.widths) >= 2]
+
+
+@needs_extension
+@pytest.mark.parametrize("e", [e for e, _ in PAIRS], ids=[i for _, i in PAIRS])
+def test_every_loop_with_one_first_value_for_the_batch_gives_the_bits_of_that_value_repeated(e):
+    """The pattern of one rotation applied to many vectors (its own copy of the loop, four elements at a time
+    where that pays) against the usual pattern over the value repeated, float64 and float32, at every
+    position of the four lanes and the block's remainder, with zeros, subnormals, huge numbers and NaN."""
+    rng = np.random.default_rng(zlib.crc32(e.kernel.encode()) + 5)
+    arrays, numbers = _inputs(e, 263, rng)
+    rest = arrays[1:]
+    for a in rest:
+        rows = rng.choice(a.shape[0], a.shape[0] // 4, replace=False)
+        a[rows, rng.integers(0, a.shape[1], rows.size)] = rng.choice(SPECIAL, rows.size)
+    for dtype in (np.float64, np.float32):
+        with np.errstate(over="ignore"):
+            one = _loop(e, [arrays[0][:1], *rest], numbers, dtype=dtype)
+            repeated = _loop(e, [np.repeat(arrays[0][:1], 263, 0), *rest], numbers, dtype=dtype)
+        np.testing.assert_array_equal(one, repeated)
+        assert np.array_equal(np.signbit(one), np.signbit(repeated))
+
+
+@needs_extension
+def test_batches_from_several_threads_at_once_each_give_their_own_bits():
+    # the workers take one batch at a time; a caller that finds them busy runs its batch alone
+    import threading
+
+    e = next(x for x in ENTRIES if x.kernel.endswith("quat.compose_renormalized"))
+    rng = np.random.default_rng(11)
+    batches = [_inputs(e, 60_000 + 977 * k, rng) for k in range(6)]
+    want = [_loop(e, arrays, numbers) for arrays, numbers in batches]
+    got: dict[int, list] = {k: [] for k in range(len(batches))}
+
+    def run(k):
+        for _ in range(20):
+            got[k].append(_loop(e, *batches[k], threads=2))
+
+    threads = [threading.Thread(target=run, args=(k,)) for k in range(len(batches))]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    for k, w in enumerate(want):
+        assert len(got[k]) == 20
+        for out in got[k]:
+            np.testing.assert_array_equal(out, w)
+
+
+FORKED = """
+import os, sys
+import numpy as np
+from xyzw.backend import extension
+
+index = extension._state["loops"][extension.signature("xyzw.kernels.quat.compose_renormalized", (4, 4), {}, ())]
+a, b = np.random.default_rng(12).standard_normal((2, 100_003, 4))
+
+
+def batch():
+    out = np.empty((100_003, 4))
+    extension._EXT.run(index, out, 2, a, b)
+    return out
+
+
+want = batch()
+read, write = os.pipe()
+pid = os.fork()
+if pid == 0:  # the child: whether its batches over two threads match, and leave at once
+    os.write(write, b"1" if all(np.array_equal(batch(), want) for _ in range(5)) else b"0")
+    os._exit(0)
+os.close(write)
+answer = os.read(read, 1)
+os.waitpid(pid, 0)
+sys.exit(0 if answer == b"1" and np.array_equal(batch(), want) else 1)
+"""
+
+
+@needs_extension
+@pytest.mark.skipif(not hasattr(os, "fork"), reason="no fork on this platform")
+def test_a_forked_child_runs_its_batches_over_threads_of_its_own():
+    # the child has none of the parent's workers: it starts its own (a batch there must neither hang nor differ);
+    # in a process of its own, as no other library's threads should be forked with it
+    import subprocess
+
+    done = subprocess.run([sys.executable, "-c", FORKED], capture_output=True, text=True, timeout=120)
+    assert done.returncode == 0, done.stderr
+
+
 @needs_extension
 def test_a_loop_checks_every_buffer_before_it_reads_one():
     e = next(x for x in ENTRIES if x.kernel.endswith("quat.mul"))
@@ -460,7 +548,7 @@ def test_a_scalar_loop_finds_an_overflow_in_any_block(dtype, big, n, at):
 @pytest.mark.parametrize("n", [255, 256 * 37 + 1, 100_003])
 @pytest.mark.parametrize("threads", [2, 3, 7])
 def test_any_number_of_threads_computes_every_element_once(n, threads):
-    # each thread takes chunks of a stretch of its own, then of the others': every element, once, in its place
+    # the caller and the workers that join claim chunks from one counter: every element, once, in its place
     e = next(e for e in ENTRIES if e.kernel.endswith("quat.compose_renormalized"))
     rng = np.random.default_rng(n)
     arrays, numbers = _inputs(e, n, rng)

@@ -2,8 +2,8 @@
  *
  * xyzw._ext: for each kernel signature of the catalogue, a loop over a flat batch and a function of one
  * value's floats. run(index, out, threads, *inputs) checks every buffer against the entry's widths before
- * touching memory, then runs the loop with the GIL released, over `threads` threads that claim chunks of
- * the batch: each from a stretch of its own first, then from the others'. */
+ * touching memory, then runs the loop with the GIL released, over `threads` threads (the caller and kept
+ * workers) that claim chunks of the batch. */
 #define PY_SSIZE_T_CLEAN
 #include <Python.h>
 #include <stdint.h>
@@ -101,92 +101,171 @@ int xyzw_read_args(PyObject *const *args, Py_ssize_t nargs, Py_ssize_t n, double
     return 0;
 }
 
-/* ---- the threads of one batch: the batch is cut into one stretch per thread; each thread claims chunks of
-   its own stretch from that stretch's counter, then helps with the others' (so a thread that is held up
-   leaves its chunks to the rest), and each writes, and first touches, memory of its own ---- */
+/* ---- the threads of a batch: workers started at the first batch that asks for them and kept, waiting for
+   the next (spinning for SPIN_NS first, since waking a sleeping thread can take longer than a batch, then
+   asleep). The caller publishes a job and claims chunks of it from one counter, as does each worker that
+   joins it; once every chunk is claimed the caller closes the job and waits only for the workers that
+   joined, so a worker that wakes late costs nothing. One job at a time: a caller that finds the workers
+   busy (another thread's batch) runs its batch alone. ---- */
 #define MAX_THREADS 64
+#define SPIN_NS 1000000
 
-typedef struct {
+#if defined(_WIN32)
+typedef SRWLOCK xyzw_mutex;
+typedef CONDITION_VARIABLE xyzw_cond;
+#define XYZW_MUTEX_INIT SRWLOCK_INIT
+#define XYZW_COND_INIT CONDITION_VARIABLE_INIT
+#define LOCK(m) AcquireSRWLockExclusive(m)
+#define UNLOCK(m) ReleaseSRWLockExclusive(m)
+#define WAIT(c, m) SleepConditionVariableSRW(c, m, INFINITE, 0)
+#define BROADCAST(c) WakeAllConditionVariable(c)
+#define ADD(x, v) InterlockedExchangeAdd64((volatile LONG64 *)(x), (v))
+#define CAS(x, old, new) (InterlockedCompareExchange64((volatile LONG64 *)(x), (new), (old)) == (old))
+#define LOAD(x) InterlockedCompareExchange64((volatile LONG64 *)(x), 0, 0)
+#define STORE(x, v) InterlockedExchange64((volatile LONG64 *)(x), (v))
+#define PAUSE() YieldProcessor()
+static int64_t now_ns(void) {
+    LARGE_INTEGER t, f;
+    QueryPerformanceCounter(&t);
+    QueryPerformanceFrequency(&f);
+    return (int64_t)((double)t.QuadPart * 1e9 / (double)f.QuadPart);
+}
+#else
+#include <time.h>
+typedef pthread_mutex_t xyzw_mutex;
+typedef pthread_cond_t xyzw_cond;
+#define XYZW_MUTEX_INIT PTHREAD_MUTEX_INITIALIZER
+#define XYZW_COND_INIT PTHREAD_COND_INITIALIZER
+#define LOCK(m) pthread_mutex_lock(m)
+#define UNLOCK(m) pthread_mutex_unlock(m)
+#define WAIT(c, m) pthread_cond_wait(c, m)
+#define BROADCAST(c) pthread_cond_broadcast(c)
+#define ADD(x, v) __atomic_fetch_add((x), (v), __ATOMIC_SEQ_CST)
+#define CAS(x, old, new) __atomic_compare_exchange_n((x), &(int64_t){(old)}, (new), 0, __ATOMIC_SEQ_CST, __ATOMIC_SEQ_CST)
+#define LOAD(x) __atomic_load_n((x), __ATOMIC_SEQ_CST)
+#define STORE(x, v) __atomic_store_n((x), (v), __ATOMIC_SEQ_CST)
+#if defined(__x86_64__) || defined(__i386__)
+#define PAUSE() __builtin_ia32_pause()
+#elif defined(__aarch64__)
+#define PAUSE() __asm__ __volatile__("yield")
+#else
+#define PAUSE() ((void)0)
+#endif
+static int64_t now_ns(void) {
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return (int64_t)t.tv_sec * 1000000000 + t.tv_nsec;
+}
+#endif
+
+static struct {
+    xyzw_mutex lock;
+    xyzw_cond wake;
+    int64_t busy;       /* a caller holds the workers */
+    int64_t generation; /* counts the jobs published */
+    int64_t state;      /* the job's: 1 while it is open, plus 2 for each worker in it */
+    int64_t next;       /* the next element to claim */
+    int64_t bad;        /* the workers that found a non-finite output */
+    int64_t room;       /* the workers the job takes */
+    int workers;
     xyzw_loop fn;
     void *const *p;
     const int64_t *st;
     void *out;
-    int64_t chunk;
-    int threads, first;
-    volatile int64_t *next; /* per stretch: its next element to claim */
-    const int64_t *end;     /* per stretch: where it ends */
-    int bad;
-} job_t;
+    int64_t n, chunk;
+} pool = {XYZW_MUTEX_INIT, XYZW_COND_INIT};
 
-static int64_t claim(volatile int64_t *next, int64_t chunk) {
-#if defined(_WIN32)
-    return InterlockedExchangeAdd64((volatile LONG64 *)next, chunk);
-#else
-    return __atomic_fetch_add(next, chunk, __ATOMIC_RELAXED);
-#endif
-}
-
-static void work(job_t *j) {
+static int chunks(xyzw_loop fn, void *const *p, const int64_t *st, void *out, int64_t n, int64_t chunk) {
     int bad = 0;
-    for (int s = 0; s < j->threads; s++) {
-        const int r = (j->first + s) % j->threads;
-        for (;;) {
-            const int64_t lo = claim(&j->next[r], j->chunk);
-            if (lo >= j->end[r]) break;
-            bad |= j->fn(j->p, j->st, j->out, lo, lo + j->chunk < j->end[r] ? lo + j->chunk : j->end[r]);
-        }
+    for (;;) {
+        const int64_t lo = ADD(&pool.next, chunk);
+        if (lo >= n) return bad;
+        bad |= fn(p, st, out, lo, lo + chunk < n ? lo + chunk : n);
     }
-    j->bad = bad;
+}
+
+static void serve(int64_t seen) {
+    for (int spin = 1;;) {
+        const int64_t spun = now_ns();
+        while (spin && LOAD(&pool.generation) == seen && now_ns() - spun < SPIN_NS)
+            for (int i = 0; i < 16; i++) PAUSE();
+        if (LOAD(&pool.generation) == seen) {
+            LOCK(&pool.lock);
+            while (LOAD(&pool.generation) == seen) WAIT(&pool.wake, &pool.lock);
+            UNLOCK(&pool.lock);
+        }
+        seen = LOAD(&pool.generation);
+        int64_t s = LOAD(&pool.state);
+        while ((s & 1) && s / 2 < LOAD(&pool.room) && !CAS(&pool.state, s, s + 2)) s = LOAD(&pool.state);
+        spin = 1;
+        if (!(s & 1)) continue; /* closed: every chunk was claimed before this worker came */
+        if (s / 2 >= LOAD(&pool.room)) { /* a job for fewer threads: this one waits asleep, not spinning */
+            spin = 0;
+            continue;
+        }
+        if (chunks(pool.fn, pool.p, pool.st, pool.out, pool.n, pool.chunk)) ADD(&pool.bad, 1);
+        ADD(&pool.state, -2);
+    }
 }
 
 #if defined(_WIN32)
-static DWORD WINAPI worker(LPVOID arg) { work((job_t *)arg); return 0; }
+static DWORD WINAPI worker(LPVOID arg) { serve((int64_t)(intptr_t)arg); return 0; }
 #else
-static void *worker(void *arg) { work((job_t *)arg); return NULL; }
+static void *worker(void *arg) { serve((int64_t)(intptr_t)arg); return NULL; }
+#endif
+
+static int start_worker(void) {
+    void *const seen = (void *)(intptr_t)LOAD(&pool.generation);
+#if defined(_WIN32)
+    HANDLE h = CreateThread(NULL, 0, worker, seen, 0, NULL);
+    if (h == NULL) return 0;
+    CloseHandle(h);
+#else
+    pthread_t h;
+    pthread_attr_t attr;
+    if (pthread_attr_init(&attr) != 0) return 0;
+    pthread_attr_setdetachstate(&attr, PTHREAD_CREATE_DETACHED);
+    const int ok = pthread_create(&h, &attr, worker, seen) == 0;
+    pthread_attr_destroy(&attr);
+    if (!ok) return 0;
+#endif
+    pool.workers++;
+    return 1;
+}
+
+#if !defined(_WIN32)
+/* a forked child has none of the workers, and a lock or a job that one of the parent's threads held */
+static void forked_child(void) {
+    pthread_mutex_init(&pool.lock, NULL);
+    pthread_cond_init(&pool.wake, NULL);
+    pool.workers = 0, pool.busy = 0, pool.state = 0;
+}
 #endif
 
 static int run_threads(xyzw_loop fn, void *const *p, const int64_t *st, void *out, int64_t n, int threads) {
-    if (threads <= 1 || n < 2) return fn(p, st, out, 0, n);
+    if (threads <= 1 || n < 2 || !CAS(&pool.busy, 0, 1)) return fn(p, st, out, 0, n);
     if (threads > MAX_THREADS) threads = MAX_THREADS;
-    volatile int64_t next[MAX_THREADS];
-    int64_t end[MAX_THREADS];
+#if !defined(_WIN32)
+    static int registered = 0;
+    if (!registered) registered = pthread_atfork(NULL, NULL, forked_child) == 0;
+#endif
+    while (pool.workers < threads - 1 && start_worker()) continue; /* one that cannot start leaves its share */
     int64_t chunk = n / ((int64_t)threads * 32);
     chunk = chunk < 256 ? 256 : chunk - chunk % 64;
-    for (int t = 0; t < threads; t++) { /* stretches of whole chunks, the last one to n */
-        next[t] = n / threads * t / chunk * chunk;
-        end[t] = t + 1 < threads ? n / threads * (t + 1) / chunk * chunk : n;
-    }
-    job_t jobs[MAX_THREADS];
-#if defined(_WIN32)
-    HANDLE handles[MAX_THREADS];
-#else
-    pthread_t handles[MAX_THREADS];
-#endif
-    int started[MAX_THREADS];
-    for (int t = 0; t < threads; t++) {
-        jobs[t] = (job_t){fn, p, st, out, chunk, threads, t, next, end, 0};
-        started[t] = 0;
-    }
-    for (int t = 1; t < threads; t++) { /* a worker that cannot start leaves its share to the others */
-#if defined(_WIN32)
-        handles[t] = CreateThread(NULL, 0, worker, &jobs[t], 0, NULL);
-        started[t] = handles[t] != NULL;
-#else
-        started[t] = pthread_create(&handles[t], NULL, worker, &jobs[t]) == 0;
-#endif
-    }
-    work(&jobs[0]);
-    int bad = jobs[0].bad;
-    for (int t = 1; t < threads; t++) {
-        if (!started[t]) continue;
-#if defined(_WIN32)
-        WaitForSingleObject(handles[t], INFINITE);
-        CloseHandle(handles[t]);
-#else
-        pthread_join(handles[t], NULL);
-#endif
-        bad |= jobs[t].bad;
-    }
+    pool.fn = fn, pool.p = p, pool.st = st, pool.out = out, pool.n = n, pool.chunk = chunk;
+    STORE(&pool.next, 0);
+    STORE(&pool.bad, 0);
+    STORE(&pool.room, threads - 1);
+    STORE(&pool.state, 1);
+    LOCK(&pool.lock);
+    ADD(&pool.generation, 1);
+    BROADCAST(&pool.wake);
+    UNLOCK(&pool.lock);
+    int bad = chunks(fn, p, st, out, n, chunk);
+    ADD(&pool.state, -1);
+    while (LOAD(&pool.state) != 0) PAUSE(); /* the workers that joined finish their last chunks */
+    bad |= LOAD(&pool.bad) != 0;
+    STORE(&pool.busy, 0);
     return bad;
 }
 

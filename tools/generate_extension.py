@@ -330,7 +330,15 @@ def loop_source(i: int, t: Traced, ctype: str, vector: bool) -> str:
         if not boolean and ref[0] in "ta":  # a traced value (a literal is finite)
             finite.append(m)
     fn = f"body_{i}_{suffix}"
-    lanes = None if vector or any(_COSTLY.search(line) for line in t.lines) or not worth_lanes(t) else lanes_source(i, t, ctype)
+    scalar = not vector and not any(_COSTLY.search(line) for line in t.lines)
+    # four elements at a time in the usual stride pattern (1) and in the one where the first array is one value
+    # for the batch (2), where either is worth it; the body is given which one its caller's pattern is
+    modes = {
+        m: src
+        for m, first in ((1, False), (2, True))
+        if scalar and (not first or t.n_arrays >= 2) and worth_lanes(t, first) and (src := lanes_source(i, t, ctype, first))
+    }
+    lanes = "".join(modes.values())
     # a vectorised loop's flag has the outputs' type, which keeps it vectorisable; a scalar loop's is an int
     head = (
         f"static XYZW_INLINE int {fn}({params}{ctype} *restrict out, int64_t lo, int64_t hi{', const int lanes' if lanes else ''}) {{\n"
@@ -357,21 +365,21 @@ def loop_source(i: int, t: Traced, ctype: str, vector: bool) -> str:
         inner = "".join(f"            {s}\n" for s in body)
         # four elements at a time where the strides are the usual ones, the rest of the block one at a time
         args = "".join(f"p{j}, " for j in range(n_in))
-        four = (
-            f"#if XYZW_LANES\n        if (lanes)\n            for (; k + 4 <= e; k += 4) lanes_{i}_{suffix}({args}out, k);\n#endif\n"
-            if lanes
-            else ""
+        four = "".join(
+            f"        if (lanes == {m})\n            for (; k + 4 <= e; k += 4) lanes_{i}_{suffix}{'_first' if m == 2 else ''}({args}out, k);\n"
+            for m in modes
         )
+        four = f"#if XYZW_LANES\n{four}#endif\n" if four else ""
         src = (
-            f"{lanes or ''}{head}    for (int64_t b = lo; b < hi; b += XYZW_BLOCK({width})) {{\n"
+            f"{lanes}{head}    for (int64_t b = lo; b < hi; b += XYZW_BLOCK({width})) {{\n"
             f"        const int64_t e = hi - b > XYZW_BLOCK({width}) ? b + XYZW_BLOCK({width}) : hi;\n"
             f"        int64_t k = b;\n{four}        for (; k < e; k++) {{\n{inner}        }}\n{check}    }}\n    return bad;\n}}\n\n"
         )
     widths = [len(c) for c in t.in_names]
 
-    def call(strides: list[str], usual: bool = False) -> str:
+    def call(strides: list[str], mode: int = 0) -> str:
         args = "".join(f"(const {types[j]} *)p[{j}], {strides[j]}, " for j in range(n_in))
-        return f"    return {fn}({args}({ctype} *)out, lo, hi{(', 1' if usual else ', 0') if lanes else ''});\n"
+        return f"    return {fn}({args}({ctype} *)out, lo, hi{f', {mode}' if lanes else ''});\n"
 
     head = "(void *const *p, const int64_t *st, void *out, int64_t lo, int64_t hi)"
     # every array one value per element, every number one for the batch; a vectorised loop (or pass) is
@@ -389,10 +397,10 @@ def loop_source(i: int, t: Traced, ctype: str, vector: bool) -> str:
     def unused(strides: list[str]) -> str:
         return "" if any(x.startswith("st[") for x in strides) else "    (void)st;\n"
 
-    src += f"static XYZW_CLONES int loop_{i}_{suffix}_usual{head} {{\n{unused(usual)}{call(usual, True)}}}\n\n"
+    src += f"static XYZW_CLONES int loop_{i}_{suffix}_usual{head} {{\n{unused(usual)}{call(usual, 1)}}}\n\n"
     if t.n_arrays >= 2:  # the first array one value for the batch (one rotation applied to many vectors)
         first = ["0", *usual[1:]]
-        src += f"static XYZW_CLONES int loop_{i}_{suffix}_first{head} {{\n{unused(first)}{call(first)}}}\n\n"
+        src += f"static XYZW_CLONES int loop_{i}_{suffix}_first{head} {{\n{unused(first)}{call(first, 2)}}}\n\n"
     src += f"static XYZW_CLONES int loop_{i}_{suffix}_any{head} {{\n{call([f'st[{j}]' for j in range(n_in)])}}}\n\n"
     return src
 

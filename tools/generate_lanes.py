@@ -7,9 +7,11 @@ scalar statement does (``+ - * /`` and ``sqrt`` are correctly rounded either way
 are bit operations, and contraction stays off), so the lanes give the scalar loop's bits.
 
 The elements' components are brought into lanes and back by 4 x 4 transposes where a float64 value's width
-is a multiple of four (a quaternion, a 4x4 matrix), else one number at a time. The lanes run only in the
-usual stride pattern (every array one value per element, every number one for the batch); the scalar loop
-does the rest of each block, and every other pattern.
+is a multiple of four (a quaternion, a 4x4 matrix), by six shuffles where it is three (a vector), else one
+number at a time. The lanes run in the usual stride pattern (every array one value per element, every
+number one for the batch) and in the one where the first array is one value for the batch (one rotation
+applied to many vectors: its numbers are the same in every lane); the scalar loop does the rest of each
+block, and every other pattern.
 """
 
 from __future__ import annotations
@@ -75,6 +77,23 @@ typedef long long xyzw_m4 __attribute__((vector_size(32)));
         memcpy((p) + (w) * (k) + 4 * (g), &r0_, 32), memcpy((p) + (w) * ((k) + 1) + 4 * (g), &r1_, 32);     \
         memcpy((p) + (w) * ((k) + 2) + 4 * (g), &r2_, 32), memcpy((p) + (w) * ((k) + 3) + 4 * (g), &r3_, 32); \
     } while (0)
+/* the four float64 elements k..k+3 of width 3 (12 numbers: x0 y0 z0 x1 | y1 z1 x2 y2 | z2 x3 y3 z3) as
+   their three components' lanes, and back */
+#define XYZW_LOAD3X4(p, k, c0, c1, c2)                                                                      \
+    do {                                                                                                    \
+        xyzw_d4 r0_, r1_, r2_;                                                                              \
+        memcpy(&r0_, (p) + 3 * (k), 32), memcpy(&r1_, (p) + 3 * (k) + 4, 32), memcpy(&r2_, (p) + 3 * (k) + 8, 32); \
+        c0 = XYZW_SHUF(XYZW_SHUF(r0_, r1_, 0, 3, 6, 6), r2_, 0, 1, 2, 5);                                  \
+        c1 = XYZW_SHUF(XYZW_SHUF(r0_, r1_, 1, 4, 7, 7), r2_, 0, 1, 2, 6);                                  \
+        c2 = XYZW_SHUF(XYZW_SHUF(r0_, r1_, 2, 5, 5, 5), r2_, 0, 1, 4, 7);                                  \
+    } while (0)
+#define XYZW_STORE3X4(p, k, c0, c1, c2)                                                                     \
+    do {                                                                                                    \
+        const xyzw_d4 r0_ = XYZW_SHUF(XYZW_SHUF(c0, c1, 0, 4, 1, 1), c2, 0, 1, 4, 2);                       \
+        const xyzw_d4 r1_ = XYZW_SHUF(XYZW_SHUF(c1, c2, 1, 5, 2, 2), c0, 0, 1, 6, 2);                       \
+        const xyzw_d4 r2_ = XYZW_SHUF(XYZW_SHUF(c0, c2, 6, 3, 3, 7), c1, 0, 1, 7, 3);                       \
+        memcpy((p) + 3 * (k), &r0_, 32), memcpy((p) + 3 * (k) + 4, &r1_, 32), memcpy((p) + 3 * (k) + 8, &r2_, 32); \
+    } while (0)
 #if defined(__x86_64__) || defined(_M_X64)
 #include <emmintrin.h>
 static XYZW_INLINE xyzw_d4 xyzw_sqrt_d4(xyzw_d4 x) { /* two lanes an instruction in SSE2, which every x86-64 has */
@@ -94,14 +113,16 @@ class _NoLaneFormError(Exception):
     """An assignment that has no lane form here: the loop stays scalar."""
 
 
-def worth_lanes(t: Any) -> bool:
-    """Whether the loop of ``t`` does enough arithmetic for each number it moves (:data:`LANE_WORK`)."""
-    streamed = sum(len(c) for c in t.in_names[: t.n_arrays]) + len(t.refs)
+def worth_lanes(t: Any, first: bool = False) -> bool:
+    """Whether the loop of ``t`` does enough arithmetic for each number it moves (:data:`LANE_WORK`);
+    ``first``: in the pattern where the first array is one value for the batch (it is read once)."""
+    streamed = sum(len(c) for c in t.in_names[int(first) : t.n_arrays]) + len(t.refs)
     return len(t.lines) >= LANE_WORK * streamed
 
 
-def lanes_source(i: int, t: Any, ctype: str) -> str | None:
-    """``lanes_i_suffix(p0, ..., out, k)``: elements k..k+3 of entry ``i`` in the usual stride pattern, or
+def lanes_source(i: int, t: Any, ctype: str, first: bool = False) -> str | None:
+    """``lanes_i_suffix(p0, ..., out, k)`` (``lanes_i_suffix_first`` with ``first``): elements k..k+3 of
+    entry ``i`` in the usual stride pattern (or the one where the first array is one value for the batch), or
     None where an assignment has no lane form (then the loop is scalar throughout)."""
     booleans = {line.split(" = ", 1)[0]: b for line, b in zip(t.lines, t.booleans, strict=True)}
     try:
@@ -112,8 +133,11 @@ def lanes_source(i: int, t: Any, ctype: str) -> str | None:
     loads = []
     for j, comps in enumerate(t.in_names):
         w = len(comps)
-        if j >= t.n_arrays:  # a number, one for the whole batch
+        if j >= t.n_arrays or (first and j == 0):  # a number, or the first array, one for the whole batch
             loads += [f"const xyzw_d4 {c} = XYZW_D4(p{j}[{m}]);" for m, c in enumerate(comps)]
+        elif f64 and w == 3:
+            loads.append(f"xyzw_d4 {', '.join(comps)};")
+            loads.append(f"XYZW_LOAD3X4(p{j}, k, {', '.join(comps)});")
         elif f64 and w % 4 == 0:
             for g in range(w // 4):
                 names = comps[4 * g : 4 * g + 4]
@@ -125,7 +149,9 @@ def lanes_source(i: int, t: Any, ctype: str) -> str | None:
     values = [f"XYZW_SEL({ref}, XYZW_D4(1.0), XYZW_D4(0.0))" if flag else _operand(ref)
               for ref, flag in zip(t.refs, t.flags, strict=True)]  # fmt: skip
     stores = [f"const xyzw_d4 o{m} = {v};" for m, v in enumerate(values)]
-    if f64 and width % 4 == 0:
+    if f64 and width == 3:
+        stores.append("XYZW_STORE3X4(out, k, o0, o1, o2);")
+    elif f64 and width % 4 == 0:
         stores += [f"XYZW_STORE4X4(out, {width}, k, {g}, {', '.join(f'o{4 * g + n}' for n in range(4))});" for g in range(width // 4)]
     else:
         stores += [f"XYZW_SCATTER({ctype}, out, {width}, k, {m}, o{m});" for m in range(width)]
@@ -133,7 +159,7 @@ def lanes_source(i: int, t: Any, ctype: str) -> str | None:
     params = "".join(f"const {types[j]} *restrict p{j}, " for j in range(len(t.in_names)))
     suffix = "f64" if f64 else "f32"
     inner = "".join(f"    {s}\n" for s in loads + body + stores)
-    fn = f"static XYZW_INLINE void lanes_{i}_{suffix}({params}{ctype} *restrict out, int64_t k) {{\n{inner}}}\n"
+    fn = f"static XYZW_INLINE void lanes_{i}_{suffix}{'_first' if first else ''}({params}{ctype} *restrict out, int64_t k) {{\n{inner}}}\n"
     return f"#if XYZW_LANES\n{fn}#endif\n\n"  # the vector extensions: GCC and Clang (not MSVC)
 
 

@@ -175,12 +175,13 @@ static struct {
     int64_t n, chunk;
 } pool = {XYZW_MUTEX_INIT, XYZW_COND_INIT};
 
-static int chunks(xyzw_loop fn, void *const *p, const int64_t *st, void *out, int64_t n, int64_t chunk) {
+/* the published job's chunks, claimed until none is left: whether any output was non-finite */
+static int chunks(void) {
     int bad = 0;
     for (;;) {
-        const int64_t lo = ADD(&pool.next, chunk);
-        if (lo >= n) return bad;
-        bad |= fn(p, st, out, lo, lo + chunk < n ? lo + chunk : n);
+        const int64_t lo = ADD(&pool.next, pool.chunk);
+        if (lo >= pool.n) return bad;
+        bad |= pool.fn(pool.p, pool.st, pool.out, lo, lo + pool.chunk < pool.n ? lo + pool.chunk : pool.n);
     }
 }
 
@@ -203,7 +204,7 @@ static void serve(int64_t seen) {
             spin = 0;
             continue;
         }
-        if (chunks(pool.fn, pool.p, pool.st, pool.out, pool.n, pool.chunk)) ADD(&pool.bad, 1);
+        if (chunks()) ADD(&pool.bad, 1);
         ADD(&pool.state, -2);
     }
 }
@@ -214,6 +215,15 @@ static DWORD WINAPI worker(LPVOID arg) { serve((int64_t)(intptr_t)arg); return 0
 static void *worker(void *arg) { serve((int64_t)(intptr_t)arg); return NULL; }
 #endif
 
+#if !defined(_WIN32)
+/* a forked child has none of the workers, and a lock or a job that one of the parent's threads held */
+static void forked_child(void) {
+    pthread_mutex_init(&pool.lock, NULL);
+    pthread_cond_init(&pool.wake, NULL);
+    pool.workers = 0, pool.busy = 0, pool.state = 0;
+}
+#endif
+
 static int start_worker(void) {
     void *const seen = (void *)(intptr_t)LOAD(&pool.generation);
 #if defined(_WIN32)
@@ -221,6 +231,8 @@ static int start_worker(void) {
     if (h == NULL) return 0;
     CloseHandle(h);
 #else
+    static int registered = 0; /* the child's reset, once, with the first worker */
+    if (!registered) registered = pthread_atfork(NULL, NULL, forked_child) == 0;
     pthread_t h;
     pthread_attr_t attr;
     if (pthread_attr_init(&attr) != 0) return 0;
@@ -233,22 +245,9 @@ static int start_worker(void) {
     return 1;
 }
 
-#if !defined(_WIN32)
-/* a forked child has none of the workers, and a lock or a job that one of the parent's threads held */
-static void forked_child(void) {
-    pthread_mutex_init(&pool.lock, NULL);
-    pthread_cond_init(&pool.wake, NULL);
-    pool.workers = 0, pool.busy = 0, pool.state = 0;
-}
-#endif
-
 static int run_threads(xyzw_loop fn, void *const *p, const int64_t *st, void *out, int64_t n, int threads) {
     if (threads <= 1 || n < 2 || !CAS(&pool.busy, 0, 1)) return fn(p, st, out, 0, n);
     if (threads > MAX_THREADS) threads = MAX_THREADS;
-#if !defined(_WIN32)
-    static int registered = 0;
-    if (!registered) registered = pthread_atfork(NULL, NULL, forked_child) == 0;
-#endif
     while (pool.workers < threads - 1 && start_worker()) continue; /* one that cannot start leaves its share */
     int64_t chunk = n / ((int64_t)threads * 32);
     chunk = chunk < 256 ? 256 : chunk - chunk % 64;
@@ -261,7 +260,7 @@ static int run_threads(xyzw_loop fn, void *const *p, const int64_t *st, void *ou
     ADD(&pool.generation, 1);
     BROADCAST(&pool.wake);
     UNLOCK(&pool.lock);
-    int bad = chunks(fn, p, st, out, n, chunk);
+    int bad = chunks();
     ADD(&pool.state, -1);
     while (LOAD(&pool.state) != 0) PAUSE(); /* the workers that joined finish their last chunks */
     bad |= LOAD(&pool.bad) != 0;
